@@ -1,0 +1,27 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>fuzzy_walker</name>
+  <version>0.1.0</version>
+  <description>
+    Vision-based fuzzy steering for a one-handed smart walker (AgileX Ranger Mini V3,
+    ATI Axia80 F/T sensor, ZED2i body tracking): a ROS-free control core plus thin nodelets.
+  </description>
+  <maintainer email="maintainers@fuzzy-walker.invalid">fuzzy_walker maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <!-- ROS-free core -->
+  <depend>eigen</depend>
+
+  <!-- tests and benchmarks -->
+  <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-scipy</test_depend>
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-networkx</test_depend>
+  <!-- Oracles and benchmark tools without a rosdep key: scikit-fuzzy (PyPI, into a venv),
+       fuzzylite's CLI and libfuzzylite-dev (GPL-3: benchmark binary only, never linked into the
+       shipped library) and Google Benchmark. scripts/setup.sh installs them. -->
+</package>

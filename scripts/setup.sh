@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every system dependency of fuzzy_walker from Debian/Ubuntu packages, plus the PyPI oracle
+# (scikit-fuzzy) into a venv under build/. Safe to run again.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+
+packages=(
+  # build and ROS 1 (Debian 12's own ROS packages; on Noetic use rosdep install --from-paths . instead)
+  build-essential cmake catkin python3-catkin-pkg ros-base-dev libeigen3-dev
+  libnodelet-dev libnodeletlib-dev libnodeletlib-tools python3-nodelet
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+  libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev python3-tf2-ros
+  libcv-bridge-dev libopencv-dev libdiagnostic-updater-dev libmessage-filters-dev
+  ros-std-srvs ros-nav-msgs ros-sensor-msgs ros-geometry-msgs ros-visualization-msgs ros-diagnostic-msgs
+  librosbag-dev python3-rosbag rviz librviz-dev libcurl4-openssl-dev libtinyxml2-dev
+  # tests, oracles, benchmarks
+  googletest libgtest-dev librostest-dev python3-rostest python3-pytest python3-numpy python3-scipy
+  python3-networkx python3-matplotlib python3-venv python3-pip fuzzylite libfuzzylite-dev libbenchmark-dev
+  # CAN test VM, rviz screenshots, fuzzing and lint
+  can-utils qemu-system-x86 busybox-static kmod xvfb imagemagick clang libclang-rt-14-dev clang-format clang-tidy
+)
+if ! dpkg -s "${packages[@]}" >/dev/null 2>&1; then
+  $SUDO apt-get update
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${packages[@]}"
+fi
+
+venv="$here/build/venv"
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import skfuzzy' 2>/dev/null; then
+  mkdir -p "$here/build"
+  /usr/bin/python3 -m venv --system-site-packages "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check 'scikit-fuzzy==0.5.0'
+fi
+echo "setup: dependencies installed"
