@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Builds fuzzy_walker and runs every test: gtest (core), rostest (nodelet graph), Python (oracles, analysis).
+# Ends with one line "N passed, N failed"; exits non-zero on any failure.
+set -uo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+ws="$here/build/ws"
+results="$ws/build/test_results"
+
+"$here/scripts/build.sh" all tests || { echo "build failed"; echo "0 passed, 1 failed"; exit 1; }
+rm -rf "$results"
+mkdir -p "$results/fuzzy_walker"
+
+set +u
+source "$ws/devel/setup.bash"
+set -u
+export ROS_HOME="$here/build/ros_home" ROS_LOG_DIR="$here/build/ros_home/log"
+mkdir -p "$ROS_LOG_DIR"
+
+echo "== catkin tests (gtest, rostest)"
+(cd "$ws" && catkin_make run_tests -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 2>&1 | \
+  grep -E '^\[ *(RUN|OK|FAILED|PASSED) |^\[ROSTEST\]|^\[Testcase|FAILURE|Error' | tail -n 200)
+
+echo "== Python tests (fuzzylite and scikit-fuzzy oracles, analysis)"
+export FW_FIS_TOOL="$ws/devel/lib/fuzzy_walker/fis_tool"
+(cd "$here" && "$here/build/venv/bin/python" -m pytest -q -p no:cacheprovider test/python \
+  --junitxml="$results/fuzzy_walker/pytest-python.xml" 2>&1 | tail -n 30)
+
+echo "== verdict (catkin_test_results)"
+catkin_test_results --all "$results" | tail -n 3 || true
+/usr/bin/python3 "$here/scripts/summarise_results.py" "$results"
