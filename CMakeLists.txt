@@ -9,16 +9,25 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(FW_WARNINGS -Wall -Wextra -Werror)
 
-find_package(catkin REQUIRED)
+set(FW_CATKIN_COMPONENTS
+  roscpp nodelet dynamic_reconfigure message_generation std_msgs std_srvs
+  geometry_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS ${FW_CATKIN_COMPONENTS})
 find_package(Eigen3 REQUIRED)
+
+add_message_files(FILES Keypoint3D.msg Skeleton.msg Abduction.msg HandleInput.msg ControllerState.msg)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+# must precede catkin_package()
+generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  CATKIN_DEPENDS message_runtime std_msgs geometry_msgs
   DEPENDS EIGEN3
 )
 
-include_directories(include ${EIGEN3_INCLUDE_DIR})
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
 # ---------------------------------------------------------------- ROS-free core
 add_library(${PROJECT_NAME}_core
@@ -27,8 +36,23 @@ add_library(${PROJECT_NAME}_core
   src/core/admittance.cpp
   src/core/fuzzy_engine.cpp
   src/core/user_profile.cpp
+  src/core/walker_controller.cpp
 )
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${FW_WARNINGS} -fopenmp-simd)
+
+# ---------------------------------------------------------------- nodelets (thin wrappers of the core)
+add_library(${PROJECT_NAME}_nodelets
+  src/nodelets/conversions.cpp
+  src/nodelets/ft_input.cpp
+  src/nodelets/keypoint_input.cpp
+  src/nodelets/abduction_estimator.cpp
+  src/nodelets/admittance_controller.cpp
+  src/nodelets/fuzzy_controller.cpp
+  src/nodelets/walker_viz.cpp
+)
+add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FW_WARNINGS})
 
 # Command-line tools on the core: FIS export/evaluation (used by the oracle tests) and the decision demo.
 add_executable(fis_tool src/tools/fis_tool.cpp)
@@ -54,11 +78,14 @@ else()
 endif()
 
 # ---------------------------------------------------------------- install
-install(TARGETS ${PROJECT_NAME}_core fis_tool decision_demo
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets fis_tool decision_demo
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch cfg config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/synthetic_inputs DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)
@@ -68,7 +95,21 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/filters_test.cpp
     test/unit/admittance_test.cpp
     test/unit/fuzzy_engine_test.cpp
-    test/unit/user_profile_test.cpp)
+    test/unit/user_profile_test.cpp
+    test/unit/walker_controller_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${FW_WARNINGS})
+
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+  # test-only nodelet that checks zero-copy hand-over inside one manager
+  add_library(${PROJECT_NAME}_test_nodelets test/integration/zero_copy_probe.cpp)
+  add_dependencies(${PROJECT_NAME}_test_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+  target_link_libraries(${PROJECT_NAME}_test_nodelets ${catkin_LIBRARIES})
+  target_compile_options(${PROJECT_NAME}_test_nodelets PRIVATE ${FW_WARNINGS})
+  file(GLOB FW_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} test/integration/*.test)
+  foreach(t ${FW_ROSTESTS})
+    add_rostest(${t} DEPENDENCIES ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_test_nodelets)
+  endforeach()
 endif()

@@ -11,12 +11,32 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+
   <!-- ROS-free core -->
   <depend>eigen</depend>
+
+  <!-- nodelets -->
+  <depend>roscpp</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>rosbag</exec_depend>
 
   <!-- tests and benchmarks -->
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-scipy</test_depend>
   <test_depend>python3-pytest</test_depend>
@@ -24,4 +44,8 @@
   <!-- Oracles and benchmark tools without a rosdep key: scikit-fuzzy (PyPI, into a venv),
        fuzzylite's CLI and libfuzzylite-dev (GPL-3: benchmark binary only, never linked into the
        shipped library) and Google Benchmark. scripts/setup.sh installs them. -->
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <nodelet plugin="${prefix}/test/integration/test_nodelets.xml"/>
+  </export>
 </package>

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Builds fuzzy_walker in a catkin workspace under build/ws (the repository is linked in as its only package).
+# Builds fuzzy_walker in a catkin workspace beside the clone (<clone>_ws, or $FW_WS), the repository linked in
+# as its only package.
 set -euo pipefail
-here="$(cd "$(dirname "$0")/.." && pwd)"
-ws="$here/build/ws"
+source "$(dirname "$0")/common.sh"
 mkdir -p "$ws/src"
 [ -e "$ws/src/fuzzy_walker" ] || ln -s "$here" "$ws/src/fuzzy_walker"
 set +u
 source /opt/ros/noetic/setup.bash 2>/dev/null || true
 set -u
 cd "$ws"
-catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 "$@" 2>&1 | tail -n 40
+catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 "$@" 2>&1 | tail -n 40
 exit "${PIPESTATUS[0]}"

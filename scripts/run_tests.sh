@@ -2,8 +2,7 @@
 # Builds fuzzy_walker and runs every test: gtest (core), rostest (nodelet graph), Python (oracles, analysis).
 # Ends with one line "N passed, N failed"; exits non-zero on any failure.
 set -uo pipefail
-here="$(cd "$(dirname "$0")/.." && pwd)"
-ws="$here/build/ws"
+source "$(dirname "$0")/common.sh"
 results="$ws/build/test_results"
 
 "$here/scripts/build.sh" all tests || { echo "build failed"; echo "0 passed, 1 failed"; exit 1; }
@@ -13,16 +12,16 @@ mkdir -p "$results/fuzzy_walker"
 set +u
 source "$ws/devel/setup.bash"
 set -u
-export ROS_HOME="$here/build/ros_home" ROS_LOG_DIR="$here/build/ros_home/log"
+export ROS_HOME="$ws/ros_home" ROS_LOG_DIR="$ws/ros_home/log"
 mkdir -p "$ROS_LOG_DIR"
 
 echo "== catkin tests (gtest, rostest)"
-(cd "$ws" && catkin_make run_tests -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 2>&1 | \
+(cd "$ws" && catkin_make run_tests -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 2>&1 | \
   grep -E '^\[ *(RUN|OK|FAILED|PASSED) |^\[ROSTEST\]|^\[Testcase|FAILURE|Error' | tail -n 200)
 
 echo "== Python tests (fuzzylite and scikit-fuzzy oracles, analysis)"
 export FW_FIS_TOOL="$ws/devel/lib/fuzzy_walker/fis_tool"
-(cd "$here" && "$here/build/venv/bin/python" -m pytest -q -p no:cacheprovider test/python \
+(cd "$here" && "$venv/bin/python" -m pytest -q -p no:cacheprovider test/python \
   --junitxml="$results/fuzzy_walker/pytest-python.xml" 2>&1 | tail -n 30)
 
 echo "== verdict (catkin_test_results)"

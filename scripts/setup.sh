@@ -2,7 +2,7 @@
 # Installs every system dependency of fuzzy_walker from Debian/Ubuntu packages, plus the PyPI oracle
 # (scikit-fuzzy) into a venv under build/. Safe to run again.
 set -euo pipefail
-here="$(cd "$(dirname "$0")/.." && pwd)"
+source "$(dirname "$0")/common.sh"
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 
@@ -11,7 +11,7 @@ packages=(
   build-essential cmake catkin python3-catkin-pkg ros-base-dev libeigen3-dev
   libnodelet-dev libnodeletlib-dev libnodeletlib-tools python3-nodelet
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
-  libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev python3-tf2-ros
+  libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev python3-tf2-ros python3-tf2-geometry-msgs tf2-tools
   libcv-bridge-dev libopencv-dev libdiagnostic-updater-dev libmessage-filters-dev
   ros-std-srvs ros-nav-msgs ros-sensor-msgs ros-geometry-msgs ros-visualization-msgs ros-diagnostic-msgs
   librosbag-dev python3-rosbag rviz librviz-dev libcurl4-openssl-dev libtinyxml2-dev
@@ -26,9 +26,8 @@ if ! dpkg -s "${packages[@]}" >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${packages[@]}"
 fi
 
-venv="$here/build/venv"
 if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import skfuzzy' 2>/dev/null; then
-  mkdir -p "$here/build"
+  mkdir -p "$ws"
   /usr/bin/python3 -m venv --system-site-packages "$venv"
   "$venv/bin/pip" install --quiet --disable-pip-version-check 'scikit-fuzzy==0.5.0'
 fi

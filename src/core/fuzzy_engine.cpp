@@ -256,6 +256,9 @@ double FuzzyEngine::defuzzify(const double s[5], const double q[5]) const {
     lvl[k] = std::sqrt(q[k]);  // plateau half-width, in widths
     lo[k] = t[k].center - t[k].width * lvl[k];
     hi[k] = t[k].center + t[k].width * lvl[k];
+    // A plateau narrower than the sweep's resolution (a strength within 1e-20 of 1) is just the peak; left as a
+    // plateau, its end would fall inside the event tolerance and the level would run on to the next event.
+    if (hi[k] - lo[k] < 1e-9 * (fis_.steer_max - fis_.steer_min)) lo[k] = hi[k] = t[k].center;
   }
 
   // -2 log h_j(y): the smallest is the largest membership
@@ -285,42 +288,43 @@ double FuzzyEngine::defuzzify(const double s[5], const double q[5]) const {
   for (int iter = 0; iter < 64; ++iter) {
     double next = y_end, runner_up = y_end;
     int next_k = k;
-    bool next_plateau = plateau, decided = true;
+    bool decided = true;
     const double y_min = y + eps;
     // Each event knows which piece follows it; only when that is in doubt (a plateau ends, or two events
     // coincide, as equal clip levels often do) are all terms compared.
-    auto consider = [&](double yc, int j, bool jp, bool certain) {
+    auto consider = [&](double yc, int j, bool certain) {
       if (!(yc > y_min)) return;
       if (yc < next) {
         runner_up = next;
         next = yc;
         next_k = j;
-        next_plateau = jp;
         decided = certain;
       } else if (yc < runner_up) {
         runner_up = yc;
       }
     };
     if (plateau) {
-      consider(hi[k], k, false, false);  // own plateau ends
+      consider(hi[k], k, false);  // own plateau ends
       for (int a = 0; a < n; ++a) {        // a stronger term's rising tail reaches this level
         const int j = act[a];
-        if (s[j] > s[k]) consider(t[j].center - t[j].width * lvl[k], j, false, true);
+        if (s[j] > s[k]) consider(t[j].center - t[j].width * lvl[k], j, true);
       }
     } else {
-      const bool rising = y < t[k].center;
-      if (rising) consider(lo[k], k, lo[k] < hi[k], true);
+      // at (or within the tolerance of) the peak the tail is already falling; deciding "rising" there would
+      // skip the falling tail's events
+      const bool rising = y + eps < lo[k];
+      if (rising) consider(lo[k], k, true);
       for (int a = 0; a < n; ++a) {
         const int j = act[a];
         if (j == k) continue;
         if (!rising) {  // falling g_k drops to another term's plateau level
           const double yc = t[k].center + t[k].width * lvl[j];
-          if (yc >= lo[j] && yc <= hi[j]) consider(yc, j, true, true);
+          if (yc >= lo[j] && yc <= hi[j]) consider(yc, j, true);
         }
         for (int r = 0; r < 2; ++r) {
           if (!overtakes_[k][j][r]) continue;
           const double yc = root_[k][j][r];
-          if (yc < lo[j] || yc > hi[j]) consider(yc, j, false, true);  // j is a tail there too
+          if (yc < lo[j] || yc > hi[j]) consider(yc, j, true);  // j is a tail there too
         }
       }
     }
@@ -333,7 +337,9 @@ double FuzzyEngine::defuzzify(const double s[5], const double q[5]) const {
     y = next;
     if (decided && runner_up - next > 1e-9 * span) {
       k = next_k;
-      plateau = next_plateau;
+      // The kind follows from where the event lies: with equal clip levels, a term's tail can reach another's
+      // level exactly where its own plateau starts.
+      plateau = lo[k] < hi[k] && y >= lo[k] - 1e-9 * span && y < hi[k] - 1e-9 * span;
     } else {
       pick(y + 1e-9 * span, &k, &plateau);
     }

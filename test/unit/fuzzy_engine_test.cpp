@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <random>
 
 #include "fuzzy_walker/core/fuzzy_engine.h"
@@ -89,6 +90,26 @@ TEST(FuzzyEngine, UnequalWidthsAndOddShapes) {
     }
     EXPECT_EQ(engine.fallbackCount(), 0u);
   }
+}
+
+TEST(FuzzyEngine, InputsAtAndNearTermCentres) {
+  // A strength a hair below 1 gives a plateau far narrower than the sweep's tolerance (seen as 99 deg/s at
+  // angle 39.059999999999995, one ulp under user 5's High centre).
+  for (int user = 1; user <= 5; ++user) {
+    const FuzzySystem f = paperSystem(user);
+    FuzzyEngine engine;
+    ASSERT_TRUE(engine.configure(f));
+    for (const GaussianTerm& ta : f.angle)
+      for (const GaussianTerm& tt : f.torque)
+        for (double d : {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6}) {
+          const double a = ta.center + d * ta.center, t = tt.center + d;
+          ASSERT_NEAR(engine.centroid(t, a), referenceCentroid(f, t, a), kCentroidTol)
+              << "user " << user << " t=" << t << " a=" << std::setprecision(17) << a;
+        }
+  }
+  FuzzyEngine engine;
+  ASSERT_TRUE(engine.configure(paperSystem(5)));
+  EXPECT_LT(engine.infer(6.0, 39.059999999999995).turn_rate_dps, 89.5);
 }
 
 TEST(FuzzyEngine, DecisionsHaveTheRightSign) {

@@ -1,0 +1,69 @@
+#pragma once
+// One control period of the walker: linear velocity from the push force (admittance L(s)), angular velocity
+// from either the fuzzy law (torque + abduction) or the torque admittance A(s). ROS-free, explicit dt.
+#include <string>
+
+#include "fuzzy_walker/core/admittance.h"
+#include "fuzzy_walker/core/filters.h"
+#include "fuzzy_walker/core/fuzzy_engine.h"
+
+namespace fuzzy_walker {
+namespace core {
+
+enum class SteeringLaw { Fuzzy, Admittance };
+bool parseSteeringLaw(const std::string& text, SteeringLaw* law);  // "fuzzy" | "admittance"
+const char* steeringLawName(SteeringLaw law);
+
+struct WalkerControllerParams {
+  AdmittanceParams linear{2.0, 16.0, 32.0};  // F [N] -> v [m/s]; DC gain 1/32 (m/s)/N
+  AdmittanceParams angular{0.75, 6.0, 6.0};  // tau [N m] -> omega [rad/s]; DC gain 1/6 (rad/s)/(N m)
+  int torque_window{5};                      // moving average of the torque, in control periods
+  double max_linear{0.6};                    // [m/s] forward
+  double max_reverse{0.1};                   // [m/s] backward (magnitude)
+  double max_angular_dps{90.0};              // [deg/s]
+};
+/// Empty when usable, else why not.
+std::string validate(const WalkerControllerParams& p);
+
+struct ControlInput {
+  bool handle_valid{false};  // F/T sample fresh
+  double push_force{0.0};    // [N]
+  double yaw_torque{0.0};    // [N m], positive = counter-clockwise
+  bool angle_valid{false};   // abduction fresh and valid
+  double angle_deg{0.0};     // [deg]
+};
+
+struct ControlOutput {
+  double linear{0.0};       // [m/s]
+  double angular_dps{0.0};  // [deg/s], positive = left (REP-103)
+  double torque_filtered{0.0};
+  FuzzyEngine::Result fuzzy;  // filled when the fuzzy law ran
+  std::string note;           // why the output is zero or limited
+};
+
+class WalkerController {
+ public:
+  /// Refuses inconsistent parameters or FIS (the previous ones stay) and says why.
+  bool configure(const WalkerControllerParams& params, const FuzzySystem& fis, std::string* error);
+  void setLaw(SteeringLaw law) { law_ = law; }
+  SteeringLaw law() const { return law_; }
+  const WalkerControllerParams& params() const { return params_; }
+  const FuzzyEngine& engine() const { return engine_; }
+
+  /// One period of dt [s]. A stale or non-finite handle input resets the laws and commands zero. Under the
+  /// fuzzy law an invalid angle steers straight (never from the push-induced torque alone). Outputs are
+  /// always finite and within the limits.
+  ControlOutput step(const ControlInput& in, double dt);
+  void reset();
+
+ private:
+  WalkerControllerParams params_;
+  Admittance linear_, angular_;
+  MovingAverage torque_filter_{5};
+  FuzzyEngine engine_;
+  SteeringLaw law_{SteeringLaw::Fuzzy};
+  bool configured_{false};
+};
+
+}  // namespace core
+}  // namespace fuzzy_walker

@@ -1,0 +1,124 @@
+#pragma once
+// What the two controller nodelets share: input bookkeeping with freshness, the fixed-rate control timer,
+// live reconfiguration that refuses inconsistent sets, and the command/state outputs.
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+
+#include <algorithm>
+#include <boost/thread/recursive_mutex.hpp>
+#include <cmath>
+#include <memory>
+
+#include "fuzzy_walker/ControllerState.h"
+#include "fuzzy_walker/HandleInput.h"
+#include "fuzzy_walker/core/walker_controller.h"
+
+namespace fuzzy_walker {
+
+template <class Config>
+class ControllerNodelet : public nodelet::Nodelet {
+ protected:
+  /// Builds the core configuration from `c`; false with the reason if it is inconsistent.
+  virtual bool apply(const Config& c, std::string* why) = 0;
+  /// Adds what the derived controller knows (e.g. the abduction) to the input of this period.
+  virtual void complete(core::ControlInput* /*in*/, const ros::Time& /*now*/) {}
+  virtual std::string commandTopic() const = 0;
+  virtual std::string stateTopic() const = 0;
+
+  void start() {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    pnh.param("rate", rate_, 50.0);
+    pnh.param("handle_timeout", handle_timeout_, 0.05);
+    if (!std::isfinite(rate_) || rate_ < 1.0 || rate_ > 1000.0 || !std::isfinite(handle_timeout_) || handle_timeout_ <= 0.0) {
+      NODELET_FATAL("%s: rate must be in [1, 1000] Hz and handle_timeout > 0 s; not starting", getName().c_str());
+      return;
+    }
+    cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>(commandTopic(), 10);
+    state_pub_ = nh.advertise<ControllerState>(stateTopic(), 10);
+    server_ = std::make_shared<dynamic_reconfigure::Server<Config>>(config_mutex_, getPrivateNodeHandle());
+    server_->setCallback([this](Config& c, uint32_t) { reconfigure(c); });
+    handle_sub_ = nh.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
+    timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &ControllerNodelet::tick, this);
+  }
+
+  void reconfigure(Config& c) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    std::string why;
+    if (apply(c, &why)) {
+      last_good_ = c;
+      have_good_ = true;
+      return;
+    }
+    if (have_good_) {
+      NODELET_ERROR("%s: configuration refused, previous one stays in force: %s", getName().c_str(), why.c_str());
+      c = last_good_;  // the server then reports the configuration actually in force
+    } else {
+      NODELET_ERROR("%s: initial configuration refused (%s); commanding zero until a valid one arrives",
+                    getName().c_str(), why.c_str());
+    }
+  }
+
+  void handleCb(const HandleInput::ConstPtr& msg) {
+    handle_ = msg;
+    handle_received_ = ros::Time::now();
+  }
+
+  void tick(const ros::TimerEvent& e) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    const ros::Time now = ros::Time::now();
+    double dt = (e.current_real - e.last_real).toSec();
+    if (!(dt > 0.0) || dt > 0.1) dt = 1.0 / rate_;  // first tick, or a stall: one nominal period
+    core::ControlInput in;
+    in.handle_valid = handle_ && have_good_ && (now - handle_received_).toSec() <= handle_timeout_;
+    if (in.handle_valid) {
+      in.push_force = handle_->push_force;
+      in.yaw_torque = handle_->yaw_torque;
+    }
+    complete(&in, now);
+    const core::ControlOutput out = controller_.step(in, dt);
+
+    geometry_msgs::TwistStamped::Ptr cmd(new geometry_msgs::TwistStamped);
+    cmd->header.stamp = now;
+    cmd->header.frame_id = base_frame_;
+    cmd->twist.linear.x = out.linear;
+    cmd->twist.angular.z = out.angular_dps * M_PI / 180.0;
+    cmd_pub_.publish(geometry_msgs::TwistStamped::ConstPtr(cmd));
+
+    ControllerState::Ptr s(new ControllerState);
+    s->header = cmd->header;
+    s->controller = core::steeringLawName(controller_.law());
+    s->handle_valid = in.handle_valid;
+    s->angle_valid = in.angle_valid;
+    s->push_force = in.push_force;
+    s->yaw_torque = out.torque_filtered;
+    s->angle_deg = in.angle_deg;
+    for (int a = 0; a < 3; ++a)
+      for (int t = 0; t < 3; ++t) s->rule_activation[3 * a + t] = out.fuzzy.activation[a][t];
+    for (int k = 0; k < 5; ++k) s->steer_strength[k] = out.fuzzy.steer_strength[k];
+    s->linear_x = out.linear;
+    s->angular_z_dps = out.angular_dps;
+    s->note = out.note;
+    state_pub_.publish(ControllerState::ConstPtr(s));
+  }
+
+  core::WalkerController controller_;
+  std::string base_frame_;
+  double rate_{50.0}, handle_timeout_{0.05};
+  boost::recursive_mutex config_mutex_;
+
+ private:
+  std::shared_ptr<dynamic_reconfigure::Server<Config>> server_;
+  Config last_good_;
+  bool have_good_{false};
+  HandleInput::ConstPtr handle_;
+  ros::Time handle_received_;
+  ros::Publisher cmd_pub_, state_pub_;
+  ros::Subscriber handle_sub_;
+  ros::Timer timer_;
+};
+
+}  // namespace fuzzy_walker

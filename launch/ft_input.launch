@@ -1,0 +1,16 @@
+<launch>
+  <!-- Loads fuzzy_walker/FtInput into an existing nodelet manager. -->
+  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="base_frame" default="base_link"/>
+  <arg name="force_axis" default="x" doc="walker-frame axis of the push force: x, y or z"/>
+  <arg name="force_sign" default="1.0" doc="+1 or -1"/>
+  <arg name="torque_axis" default="z" doc="walker-frame axis of the steering torque: x, y or z"/>
+  <arg name="torque_sign" default="1.0" doc="+1 or -1 (positive must mean counter-clockwise)"/>
+  <node pkg="nodelet" type="nodelet" name="ft_input" args="load fuzzy_walker/FtInput $(arg manager)" output="screen">
+    <param name="base_frame" value="$(arg base_frame)"/>
+    <param name="force_axis" value="$(arg force_axis)"/>
+    <param name="force_sign" value="$(arg force_sign)"/>
+    <param name="torque_axis" value="$(arg torque_axis)"/>
+    <param name="torque_sign" value="$(arg torque_sign)"/>
+  </node>
+</launch>

@@ -1,0 +1,13 @@
+# What a controller did in one control period.
+std_msgs/Header header
+string controller              # "fuzzy" or "admittance": the steering law in force
+bool handle_valid              # F/T input fresh
+bool angle_valid               # abduction fresh and valid (fuzzy law only)
+float64 push_force             # [N]
+float64 yaw_torque             # [N m] filtered torque given to the steering law
+float64 angle_deg              # [deg] abduction given to the fuzzy law
+float64[9] rule_activation     # fuzzy rule strengths, [angle Low, Middle, High] x [torque Negative, Neutral, Positive]
+float64[5] steer_strength      # aggregated strength of Sharp Right, Gentle Right, Straight, Gentle Left, Sharp Left
+float64 linear_x               # [m/s] commanded
+float64 angular_z_dps          # [deg/s] commanded
+string note                    # why the command is limited or zero, empty when not

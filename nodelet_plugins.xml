@@ -1,0 +1,20 @@
+<library path="lib/libfuzzy_walker_nodelets">
+  <class name="fuzzy_walker/FtInput" type="fuzzy_walker::FtInputNodelet" base_class_type="nodelet::Nodelet">
+    <description>Tares the handle wrench (ft/raw to ft/wrench) and derives push force and yaw torque (ft/handle).</description>
+  </class>
+  <class name="fuzzy_walker/KeypointInput" type="fuzzy_walker::KeypointInputNodelet" base_class_type="nodelet::Nodelet">
+    <description>Brings 3D BODY_18 skeletons into the walker frame and flags unusable joints (body/skeleton).</description>
+  </class>
+  <class name="fuzzy_walker/AbductionEstimator" type="fuzzy_walker::AbductionEstimatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Shoulder abduction of the working arm from each skeleton (intent/abduction).</description>
+  </class>
+  <class name="fuzzy_walker/AdmittanceController" type="fuzzy_walker::AdmittanceControllerNodelet" base_class_type="nodelet::Nodelet">
+    <description>Conventional torque-only admittance controller, the paper's baseline (cmd/admittance).</description>
+  </class>
+  <class name="fuzzy_walker/FuzzyController" type="fuzzy_walker::FuzzyControllerNodelet" base_class_type="nodelet::Nodelet">
+    <description>Admittance forward speed plus fuzzy(torque, abduction) steering, switchable live (cmd/vel).</description>
+  </class>
+  <class name="fuzzy_walker/WalkerViz" type="fuzzy_walker::WalkerVizNodelet" base_class_type="nodelet::Nodelet">
+    <description>rviz markers for skeleton, abduction, wrench, command and controller state (viz/markers).</description>
+  </class>
+</library>

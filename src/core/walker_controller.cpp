@@ -1,0 +1,86 @@
+#include "fuzzy_walker/core/walker_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace fuzzy_walker {
+namespace core {
+
+bool parseSteeringLaw(const std::string& text, SteeringLaw* law) {
+  if (text == "fuzzy") { *law = SteeringLaw::Fuzzy; return true; }
+  if (text == "admittance") { *law = SteeringLaw::Admittance; return true; }
+  return false;
+}
+
+const char* steeringLawName(SteeringLaw law) { return law == SteeringLaw::Fuzzy ? "fuzzy" : "admittance"; }
+
+std::string validate(const WalkerControllerParams& p) {
+  std::string why = validate(p.linear);
+  if (!why.empty()) return "linear admittance: " + why;
+  why = validate(p.angular);
+  if (!why.empty()) return "angular admittance: " + why;
+  std::ostringstream w;
+  if (p.torque_window < 1) w << "torque_window must be >= 1 (got " << p.torque_window << ")";
+  else if (!std::isfinite(p.max_linear) || p.max_linear < 0.0) w << "max_linear must be finite and >= 0";
+  else if (!std::isfinite(p.max_reverse) || p.max_reverse < 0.0) w << "max_reverse must be finite and >= 0";
+  else if (!std::isfinite(p.max_angular_dps) || p.max_angular_dps < 0.0) w << "max_angular_dps must be finite and >= 0";
+  return w.str();
+}
+
+bool WalkerController::configure(const WalkerControllerParams& params, const FuzzySystem& fis, std::string* error) {
+  std::string why = validate(params);
+  if (why.empty()) why = validate(fis);
+  if (!why.empty()) {
+    if (error) *error = why;
+    return false;
+  }
+  engine_.configure(fis);
+  linear_.setParams(params.linear);  // keeps the state: retuning while walking does not jolt the walker
+  angular_.setParams(params.angular);
+  if (!configured_ || static_cast<std::size_t>(params.torque_window) != torque_filter_.window())
+    torque_filter_.setWindow(static_cast<std::size_t>(params.torque_window));
+  params_ = params;
+  configured_ = true;
+  if (error) error->clear();
+  return true;
+}
+
+void WalkerController::reset() {
+  linear_.reset();
+  angular_.reset();
+  torque_filter_.reset();
+}
+
+ControlOutput WalkerController::step(const ControlInput& in, double dt) {
+  ControlOutput out;
+  if (!configured_) {
+    out.note = "not configured";
+    return out;
+  }
+  if (!in.handle_valid || !std::isfinite(in.push_force) || !std::isfinite(in.yaw_torque)) {
+    reset();  // motion resumes from rest when the handle input returns
+    out.note = "no handle input";
+    return out;
+  }
+  torque_filter_.add(in.yaw_torque);
+  out.torque_filtered = torque_filter_.value();
+  const double v = linear_.step(in.push_force, dt);
+  out.linear = std::max(-params_.max_reverse, std::min(params_.max_linear, v));
+  double w_dps = 0.0;
+  if (law_ == SteeringLaw::Admittance) {
+    w_dps = angular_.step(out.torque_filtered, dt) * 180.0 / M_PI;
+  } else if (in.angle_valid && std::isfinite(in.angle_deg)) {
+    out.fuzzy = engine_.infer(out.torque_filtered, in.angle_deg);
+    w_dps = out.fuzzy.valid ? out.fuzzy.turn_rate_dps : 0.0;
+  } else {
+    out.note = "abduction invalid: straight only";
+  }
+  if (!std::isfinite(w_dps)) w_dps = 0.0;
+  out.angular_dps = std::max(-params_.max_angular_dps, std::min(params_.max_angular_dps, w_dps));
+  if (out.linear != v && out.note.empty()) out.note = "linear speed limited";
+  return out;
+}
+
+}  // namespace core
+}  // namespace fuzzy_walker

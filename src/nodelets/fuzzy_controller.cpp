@@ -1,0 +1,84 @@
+// The paper's controller: v from the push force through L(s), omega from fuzzy(torque, abduction). The steering
+// law is switchable live (controller: fuzzy | admittance) so one session can A/B both on cmd/vel.
+#include <pluginlib/class_list_macros.hpp>
+
+#include "fuzzy_walker/Abduction.h"
+#include "fuzzy_walker/FuzzyControllerConfig.h"
+#include "fuzzy_walker/core/abduction.h"
+#include "fuzzy_walker/ros/controller_nodelet.h"
+#include "fuzzy_walker/ros/conversions.h"
+
+namespace fuzzy_walker {
+
+class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
+ private:
+  void onInit() override {
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string side;
+    pnh.param<std::string>("side", side, "right");
+    pnh.param("abduction_timeout", abduction_timeout_, 0.2);
+    if (!core::parseSide(side, &side_) || !std::isfinite(abduction_timeout_) || abduction_timeout_ <= 0.0) {
+      NODELET_FATAL("fuzzy_controller: side must be right|left and abduction_timeout > 0 s; not starting");
+      return;
+    }
+    abduction_sub_ = getNodeHandle().subscribe("intent/abduction", 5, &FuzzyControllerNodelet::abductionCb, this);
+    start();
+  }
+
+  bool apply(const FuzzyControllerConfig& c, std::string* why) override {
+    core::SteeringLaw law;
+    if (!core::parseSteeringLaw(c.controller, &law)) {
+      *why = "controller must be 'fuzzy' or 'admittance' (got '" + c.controller + "')";
+      return false;
+    }
+    core::FuzzySystem f;
+    f.torque = {{{"Negative", c.torque_negative_center, c.torque_negative_width},
+                 {"Neutral", c.torque_neutral_center, c.torque_neutral_width},
+                 {"Positive", c.torque_positive_center, c.torque_positive_width}}};
+    f.angle = {{{"Low", c.angle_low_center, c.angle_low_width},
+                {"Middle", c.angle_middle_center, c.angle_middle_width},
+                {"High", c.angle_high_center, c.angle_high_width}}};
+    f.steer = {{{"SharpRight", c.steer_sharp_right_center, c.steer_sharp_right_width},
+                {"GentleRight", c.steer_gentle_right_center, c.steer_gentle_right_width},
+                {"Straight", c.steer_straight_center, c.steer_straight_width},
+                {"GentleLeft", c.steer_gentle_left_center, c.steer_gentle_left_width},
+                {"SharpLeft", c.steer_sharp_left_center, c.steer_sharp_left_width}}};
+    f.steer_min = -c.steer_universe;
+    f.steer_max = c.steer_universe;
+    f.steer_limit = std::min(90.0, c.steer_universe);
+    f.rules = {{{{c.rule_low_negative, c.rule_low_neutral, c.rule_low_positive}},
+                {{c.rule_middle_negative, c.rule_middle_neutral, c.rule_middle_positive}},
+                {{c.rule_high_negative, c.rule_high_neutral, c.rule_high_positive}}}};
+    if (side_ == core::Side::Left) f.rules = core::mirrorRules(f.rules);
+    if (!controller_.configure(controllerParams(c), f, why)) return false;
+    if (law != controller_.law()) {
+      NODELET_INFO("fuzzy_controller: steering law now %s", c.controller.c_str());
+      controller_.reset();  // the two laws keep different state; start the new one from rest
+    }
+    controller_.setLaw(law);
+    return true;
+  }
+
+  void abductionCb(const Abduction::ConstPtr& msg) {
+    abduction_ = msg;
+    abduction_received_ = ros::Time::now();
+  }
+
+  void complete(core::ControlInput* in, const ros::Time& now) override {
+    in->angle_valid = abduction_ && abduction_->valid && (now - abduction_received_).toSec() <= abduction_timeout_;
+    if (in->angle_valid) in->angle_deg = abduction_->angle_deg;
+  }
+
+  std::string commandTopic() const override { return "cmd/vel"; }
+  std::string stateTopic() const override { return "controller/state"; }
+
+  core::Side side_{core::Side::Right};
+  double abduction_timeout_{0.2};
+  Abduction::ConstPtr abduction_;
+  ros::Time abduction_received_;
+  ros::Subscriber abduction_sub_;
+};
+
+}  // namespace fuzzy_walker
+
+PLUGINLIB_EXPORT_CLASS(fuzzy_walker::FuzzyControllerNodelet, nodelet::Nodelet)

@@ -1,0 +1,72 @@
+// Keypoint input: brings 3D BODY_18 skeletons into the walker frame and flags unusable joints.
+#include <geometry_msgs/PointStamped.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <cmath>
+#include <memory>
+#include <pluginlib/class_list_macros.hpp>
+
+#include "fuzzy_walker/Skeleton.h"
+
+namespace fuzzy_walker {
+
+class KeypointInputNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    pnh.param("min_confidence", min_confidence_, 0.3);
+    tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
+    tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_);
+    pub_ = nh.advertise<Skeleton>("body/skeleton", 5);
+    sub_ = nh.subscribe("body/skeleton_raw", 5, &KeypointInputNodelet::skeletonCb, this);
+  }
+
+  bool usable(const Keypoint3D& k) const {
+    return k.valid && std::isfinite(k.position.x) && std::isfinite(k.position.y) && std::isfinite(k.position.z) &&
+           k.confidence >= min_confidence_;
+  }
+
+  void skeletonCb(const Skeleton::ConstPtr& msg) {
+    bool consistent = msg->header.frame_id == base_frame_;
+    for (const Keypoint3D& k : msg->keypoints) consistent = consistent && (k.valid == usable(k));
+    if (consistent) {  // already what downstream needs: forward the same message, no copy
+      pub_.publish(msg);
+      return;
+    }
+    Skeleton::Ptr out(new Skeleton(*msg));
+    out->header.frame_id = base_frame_;
+    geometry_msgs::TransformStamped t;
+    const bool transform = msg->header.frame_id != base_frame_;
+    if (transform) {
+      try {
+        t = tf_buffer_->lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0));
+      } catch (const tf2::TransformException& e) {
+        NODELET_WARN_THROTTLE(1.0, "keypoint_input: no transform %s <- %s (%s); skeleton dropped", base_frame_.c_str(),
+                              msg->header.frame_id.c_str(), e.what());
+        return;
+      }
+    }
+    for (Keypoint3D& k : out->keypoints) {
+      k.valid = usable(k);
+      if (k.valid && transform) tf2::doTransform(k.position, k.position, t);
+    }
+    pub_.publish(Skeleton::ConstPtr(out));
+  }
+
+  std::string base_frame_;
+  double min_confidence_{0.3};
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::shared_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Publisher pub_;
+  ros::Subscriber sub_;
+};
+
+}  // namespace fuzzy_walker
+
+PLUGINLIB_EXPORT_CLASS(fuzzy_walker::KeypointInputNodelet, nodelet::Nodelet)
