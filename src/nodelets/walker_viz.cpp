@@ -184,7 +184,8 @@ class WalkerVizNodelet : public nodelet::Nodelet {
 
     visualization_msgs::Marker text = marker("controller_state", visualization_msgs::Marker::TEXT_VIEW_FACING, base_frame_);
     text.scale.z = 0.07;
-    text.pose.position.z = 1.5;
+    text.pose.position.x = 0.45;  // ahead of the walker, clear of the user's skeleton
+    text.pose.position.z = 0.6;
     text.color = color(1, 1, 1);
     char buf[256];
     if (state_) {

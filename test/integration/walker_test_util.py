@@ -1,0 +1,43 @@
+"""Helpers shared by the rostest scripts: collect messages for a while, with deadlines."""
+import threading
+
+import rospy
+
+
+class Collector:
+    """Subscribes to a topic and keeps every message with its arrival time."""
+
+    def __init__(self, topic, msg_type):
+        self.lock = threading.Lock()
+        self.items = []
+        self.sub = rospy.Subscriber(topic, msg_type, self._cb, queue_size=100)
+
+    def _cb(self, msg):
+        with self.lock:
+            self.items.append((rospy.get_time(), msg))
+
+    def clear(self):
+        with self.lock:
+            self.items = []
+
+    def since(self, t0):
+        with self.lock:
+            return [m for t, m in self.items if t >= t0]
+
+    def wait_for(self, predicate, timeout):
+        """Waits until predicate(latest message) holds; returns that message or None."""
+        deadline = rospy.get_time() + timeout
+        while rospy.get_time() < deadline and not rospy.is_shutdown():
+            with self.lock:
+                last = self.items[-1][1] if self.items else None
+            if last is not None and predicate(last):
+                return last
+            rospy.sleep(0.02)
+        return None
+
+
+def settle(collector, seconds):
+    """Messages received over the next `seconds` (the graph keeps running meanwhile)."""
+    t0 = rospy.get_time()
+    rospy.sleep(seconds)
+    return collector.since(t0)
