@@ -22,7 +22,7 @@ generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg 
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets
   CATKIN_DEPENDS message_runtime std_msgs geometry_msgs
   DEPENDS EIGEN3
 )
@@ -37,7 +37,17 @@ add_library(${PROJECT_NAME}_core
   src/core/fuzzy_engine.cpp
   src/core/user_profile.cpp
   src/core/walker_controller.cpp
+  src/core/ranger_protocol.cpp
+  src/core/ackermann.cpp
 )
+
+# Transports and device links: ROS-free too, but they touch the OS (SocketCAN, UDP), so they are kept apart.
+add_library(${PROJECT_NAME}_io
+  src/io/can_bus.cpp
+  src/io/ranger_driver.cpp
+)
+target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core pthread)
+target_compile_options(${PROJECT_NAME}_io PRIVATE ${FW_WARNINGS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${FW_WARNINGS} -fopenmp-simd)
 
 # ---------------------------------------------------------------- nodelets (thin wrappers of the core)
@@ -78,7 +88,7 @@ else()
 endif()
 
 # ---------------------------------------------------------------- install
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets fis_tool decision_demo
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets fis_tool decision_demo
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -96,8 +106,11 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/admittance_test.cpp
     test/unit/fuzzy_engine_test.cpp
     test/unit/user_profile_test.cpp
-    test/unit/walker_controller_test.cpp)
-  target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
+    test/unit/walker_controller_test.cpp
+    test/unit/ranger_protocol_test.cpp
+    test/unit/ackermann_test.cpp
+    test/unit/ranger_driver_test.cpp)
+  target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core ${PROJECT_NAME}_io)
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${FW_WARNINGS})
 
   find_package(rostest REQUIRED)

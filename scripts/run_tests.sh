@@ -16,7 +16,8 @@ export ROS_HOME="$ws/ros_home" ROS_LOG_DIR="$ws/ros_home/log"
 mkdir -p "$ROS_LOG_DIR"
 
 echo "== catkin tests (gtest, rostest)"
-(cd "$ws" && catkin_make run_tests -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 2>&1 | \
+# -j1: one test at a time, since several rostests check timing (rates, 100 ms reactions) on two cores
+(cd "$ws" && catkin_make run_tests -j1 -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 2>&1 | \
   grep -E '^\[ *(RUN|OK|FAILED|PASSED) |^\[ROSTEST\]|^\[Testcase|FAILURE|Error' | tail -n 200)
 
 echo "== Python tests (fuzzylite and scikit-fuzzy oracles, analysis)"

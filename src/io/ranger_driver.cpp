@@ -1,0 +1,119 @@
+#include "fuzzy_walker/io/ranger_driver.h"
+
+#include <cmath>
+
+namespace fuzzy_walker {
+namespace io {
+
+using namespace core;
+
+RangerDriver::RangerDriver(CanBus& bus, const RangerDriverConfig& config) : bus_(bus), config_(config) {}
+
+void RangerDriver::setCommand(double v, double omega, double now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  cmd_time_ = now;
+  cmd_valid_ = std::isfinite(v) && std::isfinite(omega);
+  if (!cmd_valid_) {
+    ++st_.rejected_commands;
+    cmd_v_ = cmd_w_ = 0.0;
+    return;
+  }
+  cmd_v_ = v;
+  cmd_w_ = omega;
+}
+
+bool RangerDriver::stopped() const {
+  return std::fabs(st_.feedback.motion.linear) < 0.01 && std::fabs(st_.feedback.motion.angular) < 0.01 &&
+         std::fabs(st_.feedback.motion.lateral) < 0.01;
+}
+
+void RangerDriver::tick(double now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool system_fresh = now - last_system_ <= config_.feedback_timeout;
+  const bool can_mode = system_fresh && st_.feedback.system.control_mode == ranger::CONTROL_CAN;
+  // At power-up and after a reboot or a remote take-over the base is in standby and ignores 0x111.
+  if (!can_mode && now - last_reenable_ >= config_.reenable_period) {
+    if (bus_.send(encodeControlMode(ranger::CONTROL_CAN, config_.enable_dlc))) ++st_.reenables_sent;
+    last_reenable_ = now;
+  }
+
+  AckermannCommand cmd;  // zero unless a fresh, valid command says otherwise
+  const bool fresh = now - cmd_time_ <= config_.cmd_timeout;
+  if (fresh && cmd_valid_) {
+    cmd = toDoubleAckermann(cmd_v_, cmd_w_, config_.geometry, config_.spot_turn, config_.spin_bytes);
+    if (cmd.held) ++st_.held_spot_turns;
+    if (cmd.turn_limited) ++st_.limited_turns;
+  } else if (!fresh && cmd_time_ > -1e8) {
+    ++st_.zero_frames_timeout;
+  }
+  // Change the motion mode only at rest; until the base confirms it, command zero.
+  const bool mode_ok = mode_known_ ? st_.feedback.mode.motion_mode == cmd.mode && !st_.feedback.mode.changing
+                                   : !config_.require_mode_feedback && cmd.mode == ranger::MODE_DUAL_ACKERMANN;
+  if (!mode_ok) {
+    const uint8_t wanted = cmd.mode;
+    if (stopped() && now - last_mode_cmd_ >= config_.reenable_period) {
+      bus_.send(encodeMotionMode(wanted));
+      last_mode_cmd_ = now;
+    }
+    cmd = AckermannCommand();
+  }
+  CanFrame f;
+  encodeMotionCommand(cmd.frame, &f);  // finite by construction
+  if (bus_.send(f)) ++st_.frames_sent;
+  else ++st_.send_failures;
+}
+
+void RangerDriver::onFrame(const CanFrame& frame, double now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++st_.frames_received;
+  switch (decodeFeedback(frame, &st_.feedback)) {
+    case DecodeResult::UnknownId:
+      ++st_.unknown_ids;
+      return;
+    case DecodeResult::BadDlc:
+      ++st_.bad_dlc;
+      return;
+    case DecodeResult::SystemState: {
+      last_system_ = now;
+      const bool can_mode = st_.feedback.system.control_mode == ranger::CONTROL_CAN;
+      if (was_can_mode_ && !can_mode) {
+        ++st_.fell_out_of_can_mode;
+        last_reenable_ = -1e9;  // re-enable at the next tick
+      }
+      was_can_mode_ = can_mode;
+      return;
+    }
+    case DecodeResult::ModeState:
+      mode_known_ = true;
+      return;
+    default:
+      return;
+  }
+}
+
+void RangerDriver::onBusError(double now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++st_.bus_errors;
+  last_bus_error_ = now;
+}
+
+RangerStatus RangerDriver::status(double now) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  RangerStatus s = st_;
+  s.link_open = bus_.isOpen();
+  s.feedback_fresh = now - last_system_ <= config_.feedback_timeout;
+  s.in_can_mode = s.feedback_fresh && s.feedback.system.control_mode == ranger::CONTROL_CAN;
+  if (!s.link_open) s.reason = "CAN link down";
+  else if (now - last_bus_error_ < config_.bus_error_hold) s.reason = "CAN bus error";
+  else if (!s.feedback_fresh) s.reason = "no system state from the base";
+  else if (s.feedback.system.vehicle_state != ranger::VEHICLE_NORMAL)
+    s.reason = s.feedback.system.vehicle_state == ranger::VEHICLE_ESTOP ? "base e-stop" : "base exception";
+  else if (!s.in_can_mode)
+    s.reason = s.feedback.system.control_mode == ranger::CONTROL_RC ? "remote control active" : "base not in CAN mode";
+  else if (s.feedback.system.error_code != 0) s.reason = "base error code";
+  s.healthy = s.reason.empty();
+  return s;
+}
+
+}  // namespace io
+}  // namespace fuzzy_walker

@@ -1,0 +1,160 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "fuzzy_walker/io/ranger_driver.h"
+
+using namespace fuzzy_walker;
+using namespace fuzzy_walker::core;
+
+namespace {
+CanFrame frame(uint32_t id, std::initializer_list<uint8_t> bytes) {
+  CanFrame f;
+  f.id = id;
+  f.dlc = static_cast<uint8_t>(bytes.size());
+  int i = 0;
+  for (uint8_t b : bytes) f.data[i++] = b;
+  return f;
+}
+
+struct Rig {
+  std::shared_ptr<io::InProcessWire> wire{std::make_shared<io::InProcessWire>()};
+  std::unique_ptr<io::CanBus> host{wire->endpoint()}, base{wire->endpoint()};
+  io::RangerDriver driver{*host, io::RangerDriverConfig()};
+  Rig() {
+    host->open(nullptr);
+    base->open(nullptr);
+  }
+  std::vector<CanFrame> drain() {
+    std::vector<CanFrame> out;
+    CanFrame f;
+    while (base->receive(&f, 0) == io::CanRead::Frame) out.push_back(f);
+    return out;
+  }
+  void feed(const CanFrame& f, double now) { driver.onFrame(f, now); }
+  void baseReady(double now, uint8_t control_mode = ranger::CONTROL_CAN) {
+    feed(frame(0x211, {0, control_mode, 0, 240, 0, 0, 0, 0}), now);
+    feed(frame(0x291, {0, 0}), now);
+  }
+  static int16_t linear(const CanFrame& f) { return static_cast<int16_t>(f.data[0] << 8 | f.data[1]); }
+};
+}  // namespace
+
+TEST(RangerDriver, StartsByEnablingCanModeAndSendsZeroUntilReady) {
+  Rig r;
+  r.driver.setCommand(0.4, 0.0, 0.0);
+  r.driver.tick(0.0);
+  auto frames = r.drain();
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].id, 0x421u);  // standby at power-up: ask for CAN command mode
+  EXPECT_EQ(frames[0].data[0], 1);
+  EXPECT_EQ(frames[1].id, 0x141u);  // motion mode unknown and the base at rest: ask for Double Ackermann
+  EXPECT_EQ(frames[1].data[0], ranger::MODE_DUAL_ACKERMANN);
+  EXPECT_EQ(frames[2].id, 0x111u);
+  EXPECT_EQ(Rig::linear(frames[2]), 0);  // no mode confirmation yet: do not move
+  EXPECT_FALSE(r.driver.status(0.0).healthy);
+}
+
+TEST(RangerDriver, DrivesWhenReadyAndZeroesAfterTheTimeout) {
+  Rig r;
+  r.baseReady(0.0);
+  r.driver.setCommand(0.4, 0.0, 0.0);
+  r.driver.tick(0.02);
+  auto frames = r.drain();
+  ASSERT_EQ(frames.size(), 1u);  // in CAN mode: no 0x421
+  EXPECT_EQ(Rig::linear(frames[0]), 400);
+  EXPECT_TRUE(r.driver.status(0.02).healthy) << r.driver.status(0.02).reason;
+  r.baseReady(0.1);
+  r.driver.tick(0.1);  // 100 ms old: still fresh
+  EXPECT_EQ(Rig::linear(r.drain().back()), 400);
+  r.baseReady(0.12);
+  r.driver.tick(0.12);  // older than cmd_timeout (0.1 s): explicit zero
+  EXPECT_EQ(Rig::linear(r.drain().back()), 0);
+  EXPECT_EQ(r.driver.status(0.12).zero_frames_timeout, 1u);
+}
+
+TEST(RangerDriver, ReenablesAfterStandbyOrRemote) {
+  Rig r;
+  r.baseReady(0.0);
+  r.driver.tick(0.0);
+  r.drain();
+  r.feed(frame(0x211, {0, ranger::CONTROL_STANDBY, 0, 240, 0, 0, 0, 0}), 0.05);  // the base rebooted
+  r.driver.tick(0.06);
+  auto frames = r.drain();
+  ASSERT_GE(frames.size(), 1u);
+  EXPECT_EQ(frames[0].id, 0x421u);
+  const io::RangerStatus s = r.driver.status(0.06);
+  EXPECT_EQ(s.fell_out_of_can_mode, 1u);
+  EXPECT_FALSE(s.healthy);
+  EXPECT_EQ(s.reason, "base not in CAN mode");
+  r.driver.tick(0.08);  // rate-limited: not again within reenable_period
+  frames = r.drain();
+  EXPECT_EQ(frames.size(), 1u);
+  r.feed(frame(0x211, {0, ranger::CONTROL_RC, 0, 240, 0, 0, 0, 0}), 0.1);
+  EXPECT_EQ(r.driver.status(0.1).reason, "remote control active");
+}
+
+TEST(RangerDriver, RejectsBadCommandsAndCountsBadFrames) {
+  Rig r;
+  r.baseReady(0.0);
+  r.driver.setCommand(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  r.driver.tick(0.01);
+  EXPECT_EQ(Rig::linear(r.drain().back()), 0);
+  r.feed(frame(0x231, {1, 2, 3, 4, 5, 6, 7, 8}), 0.01);
+  r.feed(frame(0x221, {1, 2, 3}), 0.01);
+  const io::RangerStatus s = r.driver.status(0.01);
+  EXPECT_EQ(s.rejected_commands, 1u);
+  EXPECT_EQ(s.unknown_ids, 1u);
+  EXPECT_EQ(s.bad_dlc, 1u);
+}
+
+TEST(RangerDriver, HealthReasons) {
+  Rig r;
+  r.baseReady(0.0);
+  EXPECT_TRUE(r.driver.status(0.0).healthy);
+  EXPECT_EQ(r.driver.status(0.5).reason, "no system state from the base");
+  r.feed(frame(0x211, {1, 1, 0, 240, 0, 0, 0, 0}), 1.0);
+  EXPECT_EQ(r.driver.status(1.0).reason, "base e-stop");
+  r.feed(frame(0x211, {0, 1, 0, 240, 0x01, 0x00, 0, 0}), 1.0);
+  EXPECT_EQ(r.driver.status(1.0).reason, "base error code");
+  r.feed(frame(0x211, {0, 1, 0, 240, 0, 0, 0, 0}), 1.0);
+  r.driver.onBusError(1.0);
+  EXPECT_EQ(r.driver.status(1.5).reason, "CAN bus error");
+  EXPECT_TRUE(r.driver.status(1.15).feedback_fresh);
+  r.host->close();
+  EXPECT_EQ(r.driver.status(1.1).reason, "CAN link down");
+}
+
+TEST(RangerDriver, SpotTurnIsHeldAndModeChangesOnlyAtRest) {
+  io::RangerDriverConfig cfg;
+  cfg.spot_turn = SpotTurnPolicy::Spin;
+  auto wire = std::make_shared<io::InProcessWire>();
+  auto host = wire->endpoint(), base = wire->endpoint();
+  host->open(nullptr);
+  base->open(nullptr);
+  io::RangerDriver d(*host, cfg);
+  d.onFrame(frame(0x211, {0, 1, 0, 240, 0, 0, 0, 0}), 0.0);
+  d.onFrame(frame(0x291, {0, 0}), 0.0);
+  d.onFrame(frame(0x221, {0x01, 0x2C, 0, 0, 0, 0, 0, 0}), 0.0);  // moving at 0.3 m/s
+  d.setCommand(0.0, 0.5, 0.0);  // spot turn: needs spin mode
+  d.tick(0.0);
+  CanFrame f;
+  std::vector<CanFrame> frames;
+  while (base->receive(&f, 0) == io::CanRead::Frame) frames.push_back(f);
+  ASSERT_EQ(frames.size(), 1u);  // moving: no 0x141 yet, just a zero 0x111
+  EXPECT_EQ(frames[0].id, 0x111u);
+  d.onFrame(frame(0x221, {0, 0, 0, 0, 0, 0, 0, 0}), 0.02);  // stopped
+  d.setCommand(0.0, 0.5, 0.02);
+  d.tick(0.02);
+  frames.clear();
+  while (base->receive(&f, 0) == io::CanRead::Frame) frames.push_back(f);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].id, 0x141u);
+  EXPECT_EQ(frames[0].data[0], ranger::MODE_SPIN);
+  d.onFrame(frame(0x291, {2, 0}), 0.03);
+  d.setCommand(0.0, 0.5, 0.04);
+  d.tick(0.04);
+  ASSERT_EQ(base->receive(&f, 0), io::CanRead::Frame);
+  EXPECT_EQ(static_cast<int16_t>(f.data[2] << 8 | f.data[3]), 500);  // spin rate in bytes 2-3
+}
