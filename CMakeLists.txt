@@ -11,7 +11,7 @@ set(FW_WARNINGS -Wall -Wextra -Werror)
 
 set(FW_CATKIN_COMPONENTS
   roscpp nodelet dynamic_reconfigure message_generation std_msgs std_srvs
-  geometry_msgs visualization_msgs tf2 tf2_ros tf2_geometry_msgs)
+  geometry_msgs visualization_msgs nav_msgs sensor_msgs diagnostic_updater tf2 tf2_ros tf2_geometry_msgs)
 find_package(catkin REQUIRED COMPONENTS ${FW_CATKIN_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 
@@ -59,9 +59,11 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/admittance_controller.cpp
   src/nodelets/fuzzy_controller.cpp
   src/nodelets/walker_viz.cpp
+  src/nodelets/ranger_base.cpp
+  src/sim/sim_ranger_base.cpp
 )
 add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
-target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FW_WARNINGS})
 
 # Command-line tools on the core: FIS export/evaluation (used by the oracle tests) and the decision demo.
@@ -112,6 +114,12 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/ranger_driver_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core ${PROJECT_NAME}_io)
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${FW_WARNINGS})
+
+  # driver probe run inside the CAN test VM against vcan0 (test/python/test_can_vm.py)
+  add_executable(ranger_vm_probe test/can_vm/ranger_vm_probe.cpp)
+  target_link_libraries(ranger_vm_probe ${PROJECT_NAME}_io)
+  target_compile_options(ranger_vm_probe PRIVATE ${FW_WARNINGS})
+  add_dependencies(tests ranger_vm_probe)
 
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)

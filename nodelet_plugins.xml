@@ -17,4 +17,10 @@
   <class name="fuzzy_walker/WalkerViz" type="fuzzy_walker::WalkerVizNodelet" base_class_type="nodelet::Nodelet">
     <description>rviz markers for skeleton, abduction, wrench, command and controller state (viz/markers).</description>
   </class>
+  <class name="fuzzy_walker/RangerBase" type="fuzzy_walker::RangerBaseNodelet" base_class_type="nodelet::Nodelet">
+    <description>AgileX Ranger Mini V3 CAN output: 0x111 at 50 Hz with a command watchdog, CAN-mode re-enable, odometry, battery, diagnostics, base/healthy.</description>
+  </class>
+  <class name="fuzzy_walker/SimRangerBase" type="fuzzy_walker::SimRangerBaseNodelet" base_class_type="nodelet::Nodelet">
+    <description>Simulated Ranger Mini V3 on an in-process CAN wire (real frames, Double-Ackermann kinematics).</description>
+  </class>
 </library>

@@ -14,6 +14,7 @@ packages=(
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev python3-tf2-ros python3-tf2-geometry-msgs tf2-tools
   libcv-bridge-dev libopencv-dev libdiagnostic-updater-dev libmessage-filters-dev
   ros-std-srvs ros-nav-msgs ros-sensor-msgs ros-geometry-msgs ros-visualization-msgs ros-diagnostic-msgs
+  python3-diagnostic-msgs python3-nav-msgs python3-sensor-msgs python3-std-srvs python3-visualization-msgs
   librosbag-dev python3-rosbag rviz librviz-dev libcurl4-openssl-dev libtinyxml2-dev
   # tests, oracles, benchmarks
   googletest libgtest-dev librostest-dev python3-rostest python3-pytest python3-numpy python3-scipy
@@ -30,5 +31,25 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import skfuzzy' 2>/de
   mkdir -p "$ws"
   /usr/bin/python3 -m venv --system-site-packages "$venv"
   "$venv/bin/pip" install --quiet --disable-pip-version-check 'scikit-fuzzy==0.5.0'
+fi
+# Debian's stock kernel (it has can, can-raw, can-dev and vcan) for the CAN test VM: this host's kernel may have
+# no AF_CAN. Unpacked, never installed.
+vmdir="$ws/can_vm"
+if [ ! -f "$vmdir/vmlinuz" ] || [ ! -f "$vmdir/vcan.ko" ]; then
+  mkdir -p "$vmdir"
+  tmp="$(mktemp -d)"
+  kpkg="$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')"
+  (cd "$tmp" && apt-get download "$kpkg" >/dev/null 2>&1 && dpkg-deb -x ./*.deb x) || echo "setup: could not fetch $kpkg; the CAN VM test will be skipped"
+  if [ -d "$tmp/x/boot" ]; then
+    cp "$tmp"/x/boot/vmlinuz-* "$vmdir/vmlinuz"
+    for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko; do
+      src="$(ls "$tmp"/x/lib/modules/*/kernel/$m* | head -n 1)"
+      case "$src" in
+        *.xz) xz -dc "$src" > "$vmdir/$(basename "$m")" ;;
+        *) cp "$src" "$vmdir/$(basename "$m")" ;;
+      esac
+    done
+  fi
+  rm -rf "$tmp"
 fi
 echo "setup: dependencies installed"

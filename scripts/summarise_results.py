@@ -24,8 +24,10 @@ def main(folder):
                 failed.append(f"{path.name}: {bad} failures/errors without test cases")
         for case in cases:
             name = f"{case.get('classname', '')}.{case.get('name', '')}"
-            if case.find("failure") is not None or case.find("error") is not None:
-                failed.append(name)
+            bad = case.find("failure") if case.find("failure") is not None else case.find("error")
+            if bad is not None:
+                text = (bad.get("message") or bad.text or "").strip().replace("\n", " ")
+                failed.append(f"{name}: {text[:400]}")
             elif case.find("skipped") is not None:
                 skipped.append(name)
             else:

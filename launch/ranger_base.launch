@@ -1,0 +1,18 @@
+<launch>
+  <!-- Loads fuzzy_walker/RangerBase (CAN base output) into an existing nodelet manager. -->
+  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="interface" default="socketcan" doc="socketcan (can0 on the walker) or inproc (simulator)"/>
+  <arg name="can_device" default="can0"/>
+  <arg name="cmd_topic" default="cmd/vel" doc="the command the base executes"/>
+  <arg name="spot_turn" default="hold" doc="hold or spin: what omega with v = 0 does"/>
+  <arg name="spin_bytes" default="angular" doc="angular (bytes 2-3) or lateral (bytes 4-5, wheel speed)"/>
+  <arg name="publish_tf" default="false"/>
+  <node pkg="nodelet" type="nodelet" name="ranger_base" args="load fuzzy_walker/RangerBase $(arg manager)" output="screen">
+    <remap from="base/cmd" to="$(arg cmd_topic)"/>
+    <param name="interface" value="$(arg interface)"/>
+    <param name="can_device" value="$(arg can_device)"/>
+    <param name="spot_turn" value="$(arg spot_turn)"/>
+    <param name="spin_bytes" value="$(arg spin_bytes)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
+  </node>
+</launch>

@@ -1,0 +1,243 @@
+// CAN base output for the AgileX Ranger Mini V3: streams 0x111 at a fixed rate from the latest command (zero
+// when it is stale), keeps the base in CAN mode, and turns feedback into odometry, battery, diagnostics and a
+// healthy signal. The link is SocketCAN (can0 on the walker) or an in-process wire (simulator, tests).
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/BatteryState.h>
+#include <std_msgs/Bool.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <pluginlib/class_list_macros.hpp>
+#include <thread>
+
+#include "fuzzy_walker/core/ackermann.h"
+#include "fuzzy_walker/io/can_bus.h"
+#include "fuzzy_walker/io/ranger_driver.h"
+
+namespace fuzzy_walker {
+
+class RangerBaseNodelet : public nodelet::Nodelet {
+ public:
+  ~RangerBaseNodelet() override {
+    running_ = false;
+    if (rx_.joinable()) rx_.join();
+    if (driver_ && bus_ && bus_->isOpen()) {  // leave the base with an explicit stop, not a stale command
+      core::CanFrame stop;
+      core::encodeMotionCommand(core::MotionCommand(), &stop);
+      bus_->send(stop);
+    }
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string transport, device, wire, spot, spin;
+    int enable_dlc = 8;
+    pnh.param<std::string>("interface", transport, "socketcan");
+    pnh.param<std::string>("can_device", device, "can0");
+    pnh.param<std::string>("inproc_wire", wire, "ranger");
+    pnh.param<std::string>("spot_turn", spot, "hold");
+    pnh.param<std::string>("spin_bytes", spin, "angular");
+    pnh.param("enable_dlc", enable_dlc, 8);
+    pnh.param("cmd_timeout", cfg_.cmd_timeout, 0.1);
+    pnh.param("feedback_timeout", cfg_.feedback_timeout, 0.2);
+    pnh.param("require_mode_feedback", cfg_.require_mode_feedback, true);
+    pnh.param("rate", rate_, 50.0);
+    pnh.param("reconnect_period", reconnect_period_, 1.0);
+    pnh.param("publish_tf", publish_tf_, false);
+    pnh.param<std::string>("odom_frame", odom_frame_, "odom");
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    const bool ok = (transport == "socketcan" || transport == "inproc") && (spot == "hold" || spot == "spin") &&
+                    (spin == "angular" || spin == "lateral") && (enable_dlc == 1 || enable_dlc == 8) &&
+                    cfg_.cmd_timeout > 0.0 && cfg_.cmd_timeout <= 0.5 && cfg_.feedback_timeout > 0.0 && rate_ >= 20.0 &&
+                    rate_ <= 200.0 && reconnect_period_ > 0.0;
+    if (!ok) {
+      NODELET_FATAL("ranger_base: bad parameters (interface socketcan|inproc, spot_turn hold|spin, spin_bytes "
+                    "angular|lateral, enable_dlc 1|8, 0 < cmd_timeout <= 0.5 s, rate 20-200 Hz); not starting, "
+                    "so the base's own 500 ms timeout stops it");
+      return;
+    }
+    cfg_.spot_turn = spot == "spin" ? core::SpotTurnPolicy::Spin : core::SpotTurnPolicy::Hold;
+    cfg_.spin_bytes = spin == "lateral" ? core::SpinBytes::LateralField : core::SpinBytes::AngularField;
+    cfg_.enable_dlc = static_cast<uint8_t>(enable_dlc);
+    if (transport == "socketcan") bus_.reset(new io::SocketCanBus(device));
+    else bus_ = io::InProcessWire::named(wire)->endpoint();
+    link_name_ = transport == "socketcan" ? device : "inproc:" + wire;
+    driver_.reset(new io::RangerDriver(*bus_, cfg_));
+
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("base/odom", 10);
+    battery_pub_ = nh.advertise<sensor_msgs::BatteryState>("base/battery", 2);
+    healthy_pub_ = nh.advertise<std_msgs::Bool>("base/healthy", 2, true);
+    updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    updater_->setHardwareID("ranger_mini_v3@" + link_name_);
+    updater_->add("base", this, &RangerBaseNodelet::diagnose);
+    cmd_sub_ = nh.subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
+    running_ = true;
+    rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
+    timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &RangerBaseNodelet::tick, this);
+    slow_timer_ = nh.createTimer(ros::Duration(0.1), &RangerBaseNodelet::slowTick, this);
+  }
+
+  static double now() { return ros::WallTime::now().toSec(); }  // the driver's clock: monotonic enough, not sim time
+
+  void cmdCb(const geometry_msgs::TwistStamped::ConstPtr& msg) {
+    const double v = msg->twist.linear.x, w = msg->twist.angular.z;
+    if (!std::isfinite(v) || !std::isfinite(w) || !std::isfinite(msg->twist.linear.y))
+      NODELET_WARN_THROTTLE(1.0, "ranger_base: non-finite command rejected; sending zero");
+    driver_->setCommand(v, w, now());
+  }
+
+  // Opens the link, reads frames, and reopens after bus-off or interface down without restarting the manager.
+  void receiveLoop() {
+    core::CanFrame f;
+    while (running_) {
+      if (!bus_->isOpen()) {
+        std::string error;
+        if (!bus_->open(&error)) {
+          NODELET_ERROR_THROTTLE(5.0, "ranger_base: cannot open %s (%s); retrying every %.1f s", link_name_.c_str(),
+                                 error.c_str(), reconnect_period_);
+          for (double t = 0; t < reconnect_period_ && running_; t += 0.05) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+          continue;
+        }
+        NODELET_INFO("ranger_base: %s open", link_name_.c_str());
+      }
+      uint32_t detail = 0;
+      switch (bus_->receive(&f, 50, &detail)) {
+        case io::CanRead::Frame:
+          driver_->onFrame(f, now());
+          break;
+        case io::CanRead::BusError:
+          driver_->onBusError(now());
+          NODELET_WARN_THROTTLE(1.0, "ranger_base: CAN error frame (class 0x%x)", detail);
+          break;
+        case io::CanRead::Closed:
+          NODELET_ERROR("ranger_base: %s went down; reconnecting", link_name_.c_str());
+          bus_->close();
+          break;
+        case io::CanRead::Timeout:
+          break;
+      }
+    }
+  }
+
+  void tick(const ros::TimerEvent& e) {
+    driver_->tick(now());
+    const io::RangerStatus s = driver_->status(now());
+    publishHealth(s);
+    double dt = (e.current_real - e.last_real).toSec();
+    if (!(dt > 0.0) || dt > 0.1) dt = 1.0 / rate_;
+    if (s.feedback_fresh) odom_.update(s.feedback.motion, s.feedback.mode.motion_mode, dt, cfg_.geometry);
+    nav_msgs::Odometry::Ptr o(new nav_msgs::Odometry);
+    o->header.stamp = ros::Time::now();
+    o->header.frame_id = odom_frame_;
+    o->child_frame_id = base_frame_;
+    o->pose.pose.position.x = odom_.x;
+    o->pose.pose.position.y = odom_.y;
+    o->pose.pose.orientation.z = std::sin(odom_.yaw / 2);
+    o->pose.pose.orientation.w = std::cos(odom_.yaw / 2);
+    o->twist.twist.linear.x = odom_.v;
+    o->twist.twist.angular.z = odom_.omega;
+    if (publish_tf_) {
+      geometry_msgs::TransformStamped t;
+      t.header = o->header;
+      t.child_frame_id = base_frame_;
+      t.transform.translation.x = odom_.x;
+      t.transform.translation.y = odom_.y;
+      t.transform.rotation = o->pose.pose.orientation;
+      tf_.sendTransform(t);
+    }
+    odom_pub_.publish(nav_msgs::Odometry::ConstPtr(o));
+  }
+
+  void slowTick(const ros::TimerEvent&) {
+    const io::RangerStatus s = driver_->status(now());
+    if (s.feedback_fresh) {
+      sensor_msgs::BatteryState::Ptr b(new sensor_msgs::BatteryState);
+      b->header.stamp = ros::Time::now();
+      b->voltage = static_cast<float>(s.feedback.bms.voltage > 0 ? s.feedback.bms.voltage : s.feedback.system.battery_voltage);
+      b->current = static_cast<float>(s.feedback.bms.current);
+      b->temperature = static_cast<float>(s.feedback.bms.temperature);
+      b->percentage = s.feedback.bms.soc / 100.0f;
+      b->present = true;
+      b->power_supply_technology = sensor_msgs::BatteryState::POWER_SUPPLY_TECHNOLOGY_LION;
+      battery_pub_.publish(sensor_msgs::BatteryState::ConstPtr(b));
+    }
+    updater_->update();
+  }
+
+  // Evaluated every send period, published on every change and at 10 Hz otherwise: the safety layer must
+  // learn of a fault within one period, not one diagnostics cycle.
+  void publishHealth(const io::RangerStatus& s) {
+    if (!have_healthy_ || s.healthy != last_healthy_ || ++healthy_ticks_ % 5 == 0) {
+      std_msgs::Bool::Ptr h(new std_msgs::Bool);
+      h->data = s.healthy;
+      healthy_pub_.publish(std_msgs::Bool::ConstPtr(h));
+    }
+    if (have_healthy_ && s.healthy != last_healthy_) {
+      if (s.healthy) NODELET_INFO("ranger_base: healthy again");
+      else NODELET_WARN("ranger_base: unhealthy: %s", s.reason.c_str());
+    }
+    have_healthy_ = true;
+    last_healthy_ = s.healthy;
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& d) {
+    const double t = now();
+    const io::RangerStatus s = driver_->status(t);
+    if (s.healthy) d.summary(diagnostic_msgs::DiagnosticStatus::OK, "base ready, CAN command mode");
+    else d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, s.reason);
+    const double span = t - last_diag_time_;
+    const double tx_rate = span > 0 ? (s.frames_sent - last_sent_) / span : 0.0;
+    const double rx_rate = span > 0 ? (s.frames_received - last_received_) / span : 0.0;
+    last_diag_time_ = t;
+    last_sent_ = s.frames_sent;
+    last_received_ = s.frames_received;
+    d.add("link", link_name_);
+    d.add("vehicle_state", static_cast<int>(s.feedback.system.vehicle_state));
+    d.add("control_mode", static_cast<int>(s.feedback.system.control_mode));
+    d.add("error_code", s.feedback.system.error_code);
+    d.add("motion_mode", static_cast<int>(s.feedback.mode.motion_mode));
+    for (int i = 0; i < 8; ++i) d.addf("driver_state_" + std::to_string(i + 1), "0x%02x", s.feedback.actuator_ls[i].driver_state);
+    d.addf("tx_rate_hz", "%.1f", tx_rate);
+    d.addf("rx_rate_hz", "%.1f", rx_rate);
+    d.add("send_failures", s.send_failures);
+    d.add("bus_errors", s.bus_errors);
+    d.add("unknown_ids", s.unknown_ids);
+    d.add("bad_dlc", s.bad_dlc);
+    d.add("rejected_commands", s.rejected_commands);
+    d.add("zero_frames_after_timeout", s.zero_frames_timeout);
+    d.add("can_mode_reenables_sent", s.reenables_sent);
+    d.add("fell_out_of_can_mode", s.fell_out_of_can_mode);
+    d.add("held_spot_turns", s.held_spot_turns);
+  }
+
+  io::RangerDriverConfig cfg_;
+  std::unique_ptr<io::CanBus> bus_;
+  std::unique_ptr<io::RangerDriver> driver_;
+  std::string link_name_, odom_frame_, base_frame_;
+  double rate_{50.0}, reconnect_period_{1.0};
+  bool publish_tf_{false};
+  core::Odometry2D odom_;
+  std::atomic<bool> running_{false};
+  std::thread rx_;
+  ros::Publisher odom_pub_, battery_pub_, healthy_pub_;
+  ros::Subscriber cmd_sub_;
+  ros::Timer timer_, slow_timer_;
+  tf2_ros::TransformBroadcaster tf_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  bool have_healthy_{false}, last_healthy_{false};
+  unsigned long healthy_ticks_{0}, last_sent_{0}, last_received_{0};
+  double last_diag_time_{0};
+};
+
+}  // namespace fuzzy_walker
+
+PLUGINLIB_EXPORT_CLASS(fuzzy_walker::RangerBaseNodelet, nodelet::Nodelet)

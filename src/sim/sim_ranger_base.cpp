@@ -1,0 +1,122 @@
+// A simulated Ranger Mini V3 on an in-process CAN wire: it answers the real protocol (0x421, 0x141, 0x111) and
+// streams the real feedback (0x211, 0x221, 0x291, 0x361) at 50 Hz, with Double-Ackermann kinematics, the base's
+// own 500 ms command timeout and acceleration limits. Faults can be injected on sim/base_fault.
+#include <geometry_msgs/Pose2D.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <pluginlib/class_list_macros.hpp>
+
+#include "fuzzy_walker/core/ackermann.h"
+#include "fuzzy_walker/core/ranger_protocol.h"
+#include "fuzzy_walker/io/can_bus.h"
+
+namespace fuzzy_walker {
+
+class SimRangerBaseNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string wire;
+    pnh.param<std::string>("inproc_wire", wire, "ranger");
+    pnh.param("max_accel", max_accel_, 1.0);
+    pnh.param("max_steer_rate", max_steer_rate_, 2.0);
+    bus_ = io::InProcessWire::named(wire)->endpoint();
+    bus_->open(nullptr);
+    pose_pub_ = nh.advertise<geometry_msgs::Pose2D>("sim/base_pose", 10);
+    fault_sub_ = nh.subscribe("sim/base_fault", 5, &SimRangerBaseNodelet::faultCb, this);
+    timer_ = nh.createWallTimer(ros::WallDuration(0.02), &SimRangerBaseNodelet::tick, this);
+  }
+
+  // "standby": a reboot (standby, 0x421 ignored for 0.5 s); "rc": the remote takes over until "none";
+  // "estop": the base's e-stop until "none".
+  void faultCb(const std_msgs::String::ConstPtr& m) {
+    fault_ = m->data;
+    NODELET_INFO("sim_ranger_base: fault \"%s\"", fault_.c_str());
+    if (fault_ == "standby") {
+      control_mode_ = core::ranger::CONTROL_STANDBY;
+      rebooting_until_ = ros::WallTime::now().toSec() + 0.5;
+    } else if (fault_ == "rc") {
+      control_mode_ = core::ranger::CONTROL_RC;
+    } else if (fault_ == "none" && control_mode_ == core::ranger::CONTROL_RC) {
+      control_mode_ = core::ranger::CONTROL_STANDBY;
+    }
+  }
+
+  void tick(const ros::WallTimerEvent&) {
+    const double now = ros::WallTime::now().toSec(), dt = 0.02;
+    core::CanFrame f;
+    while (bus_->receive(&f, 0) == io::CanRead::Frame) {
+      if (f.id == core::ranger::kControlModeCommand && fault_ != "rc" && now >= rebooting_until_) {
+        control_mode_ = f.data[0] == 1 ? core::ranger::CONTROL_CAN : core::ranger::CONTROL_STANDBY;
+      } else if (f.id == core::ranger::kMotionModeCommand && control_mode_ == core::ranger::CONTROL_CAN) {
+        if (f.data[0] != mode_) mode_change_until_ = now + 0.3;
+        mode_ = f.data[0];
+      } else if (f.id == core::ranger::kMotionCommand && f.dlc == 8 && control_mode_ == core::ranger::CONTROL_CAN) {
+        target_v_ = 0.001 * static_cast<int16_t>(f.data[0] << 8 | f.data[1]);
+        target_w_ = 0.001 * static_cast<int16_t>(f.data[2] << 8 | f.data[3]);
+        target_steer_ = 0.001 * static_cast<int16_t>(f.data[6] << 8 | f.data[7]);
+        last_cmd_ = now;
+      }
+    }
+    // the base's own watchdog, and no motion outside CAN mode or while the wheels re-orient
+    if (now - last_cmd_ > 0.5 || control_mode_ != core::ranger::CONTROL_CAN || now < mode_change_until_ ||
+        fault_ == "estop")
+      target_v_ = target_w_ = target_steer_ = 0.0;
+    const double dv = std::max(-max_accel_ * dt, std::min(max_accel_ * dt, target_v_ - v_));
+    v_ += dv;
+    steer_ += std::max(-max_steer_rate_ * dt, std::min(max_steer_rate_ * dt, target_steer_ - steer_));
+    core::MotionState ms;
+    ms.linear = v_;
+    ms.steering = steer_;
+    ms.angular = mode_ == core::ranger::MODE_SPIN ? target_w_ : core::ackermannYawRate(v_, steer_, geometry_);
+    odom_.update(ms, mode_, dt, geometry_);
+
+    const uint8_t vehicle = fault_ == "estop" ? core::ranger::VEHICLE_ESTOP : core::ranger::VEHICLE_NORMAL;
+    send({core::ranger::kSystemState, vehicle, control_mode_, 0x00, 0xF0, 0x00, 0x00, 0x00, count_++});
+    auto be16 = [](double x) { const int16_t v = static_cast<int16_t>(std::lround(x * 1000)); return std::make_pair(uint8_t(uint16_t(v) >> 8), uint8_t(v & 0xff)); };
+    const auto l = be16(ms.linear), a = be16(ms.angular), s = be16(ms.steering);
+    send({core::ranger::kMotionState, l.first, l.second, a.first, a.second, 0, 0, s.first, s.second});
+    core::CanFrame mode;
+    mode.id = core::ranger::kMotionModeState;
+    mode.dlc = 2;
+    mode.data[0] = mode_;
+    mode.data[1] = now < mode_change_until_ ? 1 : 0;
+    bus_->send(mode);
+    send({core::ranger::kBms, 87, 100, 0x00, 0xFC, 0xFF, 0xF1, 0x01, 0x31});
+    geometry_msgs::Pose2D p;
+    p.x = odom_.x;
+    p.y = odom_.y;
+    p.theta = odom_.yaw;
+    pose_pub_.publish(p);
+  }
+
+  void send(std::initializer_list<uint32_t> idAndBytes) {
+    core::CanFrame f;
+    auto it = idAndBytes.begin();
+    f.id = *it++;
+    f.dlc = 8;
+    for (int i = 0; i < 8 && it != idAndBytes.end(); ++i, ++it) f.data[i] = static_cast<uint8_t>(*it);
+    bus_->send(f);
+  }
+
+  std::unique_ptr<io::CanBus> bus_;
+  core::AckermannGeometry geometry_;
+  core::Odometry2D odom_;
+  uint8_t control_mode_{core::ranger::CONTROL_STANDBY}, mode_{core::ranger::MODE_DUAL_ACKERMANN}, count_{0};
+  double target_v_{0}, target_w_{0}, target_steer_{0}, v_{0}, steer_{0};
+  double last_cmd_{-1e9}, mode_change_until_{0}, rebooting_until_{0}, max_accel_{1.0}, max_steer_rate_{2.0};
+  std::string fault_;
+  ros::Publisher pose_pub_;
+  ros::Subscriber fault_sub_;
+  ros::WallTimer timer_;
+};
+
+}  // namespace fuzzy_walker
+
+PLUGINLIB_EXPORT_CLASS(fuzzy_walker::SimRangerBaseNodelet, nodelet::Nodelet)

@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""RangerBase over the in-process CAN wire against the simulated base: it drives, stops on its own command
+timeout, reports health, re-enables CAN mode after the base falls to standby, and never forwards NaN."""
+import math
+import sys
+import threading
+import unittest
+
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import TwistStamped
+from nav_msgs.msg import Odometry
+from std_msgs.msg import Bool, String
+
+from walker_test_util import Collector
+
+
+class RangerBase(unittest.TestCase):
+    def setUp(self):
+        self.cmd_pub = rospy.Publisher("test/cmd", TwistStamped, queue_size=5)
+        self.fault_pub = rospy.Publisher("sim/base_fault", String, queue_size=1, latch=True)
+        self.odom = Collector("base/odom", Odometry)
+        self.healthy = Collector("base/healthy", Bool)
+        self.diag = Collector("/diagnostics", DiagnosticArray)
+        self.command = None
+        self.stop = False
+        threading.Thread(target=self._publish, daemon=True).start()
+
+    def _publish(self):
+        rate = rospy.Rate(20)
+        while not rospy.is_shutdown() and not self.stop:
+            if self.command is not None:
+                m = TwistStamped()
+                m.header.stamp = rospy.Time.now()
+                m.twist.linear.x, m.twist.angular.z = self.command
+                self.cmd_pub.publish(m)
+            rate.sleep()
+
+    def speed(self):
+        return self.odom.wait_for(lambda m: True, 5.0).twist.twist.linear.x
+
+    def test_drive_timeout_health_reenable(self):
+        self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 15.0), "base never became healthy")
+        self.command = (0.3, 0.2)
+        self.assertIsNotNone(self.odom.wait_for(lambda m: abs(m.twist.twist.linear.x - 0.3) < 0.01, 5.0),
+                             "odometry never reached 0.3 m/s")
+        w = self.odom.wait_for(lambda m: True, 1.0).twist.twist.angular.z
+        self.assertAlmostEqual(w, 0.2, delta=0.01)  # Double-Ackermann round trip through the steering angle
+
+        # the command source goes silent: the driver's own 100 ms timeout stops the base, well before the
+        # base's 500 ms (0.3 m/s at 1 m/s^2 takes 0.3 s more)
+        self.command = None
+        t0 = rospy.get_time()
+        stopped = self.odom.wait_for(lambda m: abs(m.twist.twist.linear.x) < 1e-3, 2.0)
+        self.assertIsNotNone(stopped)
+        self.assertLess(rospy.get_time() - t0, 0.55)
+
+        # NaN commands never reach the wire: the base stays still
+        self.command = (float("nan"), 0.0)
+        rospy.sleep(0.5)
+        self.assertLess(abs(self.speed()), 1e-3)
+        self.command = None
+
+        # the base falls back to standby: unhealthy, then a new 0x421 brings it back
+        self.fault_pub.publish(String(data="standby"))
+        self.assertIsNotNone(self.healthy.wait_for(lambda m: not m.data, 2.0), "standby not reported")
+        self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 3.0), "CAN mode not re-enabled")
+        d = self.diag.wait_for(lambda a: any("can_mode_reenables_sent" in [v.key for v in s.values] for s in a.status), 5.0)
+        self.assertIsNotNone(d, "no base diagnostics")
+        status = [s for s in d.status if "can_mode_reenables_sent" in [v.key for v in s.values]][0]
+        values = {v.key: v.value for v in status.values}
+        self.assertGreaterEqual(int(values["fell_out_of_can_mode"]), 1)
+        self.assertGreaterEqual(int(values["rejected_commands"]), 1)
+        self.stop = True
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_ranger_base")
+    rostest.rosrun("fuzzy_walker", "ranger_base_inproc", RangerBase, sys.argv)
