@@ -39,14 +39,24 @@ add_library(${PROJECT_NAME}_core
   src/core/walker_controller.cpp
   src/core/ranger_protocol.cpp
   src/core/ackermann.cpp
+  src/core/rdt_protocol.cpp
 )
 
 # Transports and device links: ROS-free too, but they touch the OS (SocketCAN, UDP), so they are kept apart.
 add_library(${PROJECT_NAME}_io
   src/io/can_bus.cpp
   src/io/ranger_driver.cpp
+  src/io/netft_calibration.cpp
 )
-target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core pthread)
+find_package(CURL REQUIRED)
+find_package(tinyxml2 QUIET)
+if(TARGET tinyxml2::tinyxml2)
+  set(FW_TINYXML2 tinyxml2::tinyxml2)
+else()
+  set(FW_TINYXML2 tinyxml2)  # Ubuntu 20.04 ships no CMake config for it
+endif()
+target_include_directories(${PROJECT_NAME}_io PRIVATE ${CURL_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${CURL_LIBRARIES} ${FW_TINYXML2} pthread)
 target_compile_options(${PROJECT_NAME}_io PRIVATE ${FW_WARNINGS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE ${FW_WARNINGS} -fopenmp-simd)
 
@@ -60,11 +70,18 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/fuzzy_controller.cpp
   src/nodelets/walker_viz.cpp
   src/nodelets/ranger_base.cpp
+  src/nodelets/ft_driver.cpp
   src/sim/sim_ranger_base.cpp
 )
 add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FW_WARNINGS})
+
+# simulated F/T sensor (RDT over UDP, calibration over HTTP) for tests, benchmarks and the simulator
+add_executable(sim_ft_sensor src/sim/sim_ft_sensor.cpp)
+add_dependencies(sim_ft_sensor ${catkin_EXPORTED_TARGETS})
+target_link_libraries(sim_ft_sensor ${PROJECT_NAME}_core ${catkin_LIBRARIES} pthread)
+target_compile_options(sim_ft_sensor PRIVATE ${FW_WARNINGS})
 
 # Command-line tools on the core: FIS export/evaluation (used by the oracle tests) and the decision demo.
 add_executable(fis_tool src/tools/fis_tool.cpp)
@@ -90,7 +107,7 @@ else()
 endif()
 
 # ---------------------------------------------------------------- install
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets fis_tool decision_demo
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets fis_tool decision_demo sim_ft_sensor
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -111,7 +128,9 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/walker_controller_test.cpp
     test/unit/ranger_protocol_test.cpp
     test/unit/ackermann_test.cpp
-    test/unit/ranger_driver_test.cpp)
+    test/unit/ranger_driver_test.cpp
+    test/unit/rdt_protocol_test.cpp
+    test/unit/netft_calibration_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core ${PROJECT_NAME}_io)
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${FW_WARNINGS})
 

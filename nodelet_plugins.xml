@@ -23,4 +23,7 @@
   <class name="fuzzy_walker/SimRangerBase" type="fuzzy_walker::SimRangerBaseNodelet" base_class_type="nodelet::Nodelet">
     <description>Simulated Ranger Mini V3 on an in-process CAN wire (real frames, Double-Ackermann kinematics).</description>
   </class>
+  <class name="fuzzy_walker/FtDriver" type="fuzzy_walker::FtDriverNodelet" base_class_type="nodelet::Nodelet">
+    <description>ATI Axia80 / Net F/T over RDT (UDP): every record as ft/raw, tare, diagnostics, ft/healthy.</description>
+  </class>
 </library>

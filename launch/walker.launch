@@ -8,6 +8,8 @@
   <arg name="rviz" default="false"/>
   <arg name="inputs" default="synthetic" doc="synthetic (bundled inputs, no hardware) or external (drivers publish ft/raw and body/skeleton_raw)"/>
   <arg name="scenario" default="straight" doc="synthetic intent: left, straight, right or idle"/>
+  <arg name="base" default="sim" doc="sim (simulated Ranger on an in-process CAN wire), can (the real base on can_device) or none"/>
+  <arg name="can_device" default="can0"/>
   <arg name="manager" default="walker_manager"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="ft_frame" default="ft_sensor"/>
@@ -53,6 +55,14 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
   </include>
+
+  <include if="$(eval base != 'none')" file="$(find fuzzy_walker)/launch/ranger_base.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="interface" value="$(eval 'socketcan' if base == 'can' else 'inproc')"/>
+    <arg name="can_device" value="$(arg can_device)"/>
+    <arg name="cmd_topic" value="cmd/vel"/>
+  </include>
+  <node if="$(eval base == 'sim')" pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase $(arg manager)"/>
 
   <node if="$(eval inputs == 'synthetic')" pkg="fuzzy_walker" type="synthetic_inputs" name="synthetic_inputs" output="screen">
     <param name="scenario" value="$(arg scenario)"/>

@@ -1,0 +1,75 @@
+#pragma once
+// ATI Net F/T / Ethernet Axia80 Raw Data Transfer (RDT) over UDP port 49152, big-endian. ROS-free.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fuzzy_walker {
+namespace core {
+namespace rdt {
+
+constexpr uint16_t kPort = 49152;
+constexpr uint16_t kHeader = 0x1234;
+constexpr uint16_t kStop = 0x0000;
+constexpr uint16_t kStartRealtime = 0x0002;  // one record per packet
+constexpr uint16_t kStartBuffered = 0x0003;  // 1-40 records per packet
+constexpr uint16_t kStartMultiUnit = 0x0004;
+constexpr uint16_t kResetThreshold = 0x0041;
+constexpr uint16_t kSetSoftwareBias = 0x0042;
+constexpr std::size_t kRecordSize = 36;
+constexpr std::size_t kMaxRecords = 40;
+
+/// The 8-byte request: header, command, sample count (0 = infinite). All 32 bits of the count are sent
+/// (the public ROS drivers write the low 16 bits twice).
+std::array<uint8_t, 8> encodeRequest(uint16_t command, uint32_t sample_count = 0);
+/// Parses a request (used by the simulated sensor). False unless it is 8 bytes with the 0x1234 header.
+bool decodeRequest(const uint8_t* data, std::size_t len, uint16_t* command, uint32_t* sample_count);
+
+struct Record {
+  uint32_t rdt_sequence{0};  // position in the current stream, from 1; a gap is a lost packet
+  uint32_t ft_sequence{0};   // the sensor's internal sample counter (ADC rate)
+  uint32_t status{0};        // 0 = healthy
+  std::array<int32_t, 6> counts{};  // Fx Fy Fz Tx Ty Tz
+};
+
+void encodeRecord(const Record& r, uint8_t* out36);
+
+enum class Parse { Ok, BadLength };
+/// A packet is 1..40 records back to back; any other length (0, truncated, oversized, not a multiple of 36)
+/// is BadLength and nothing is decoded.
+Parse decodePacket(const uint8_t* data, std::size_t len, std::vector<Record>* out);
+
+/// Counts to N and N m: F = counts / cpf, T = counts / cpt (cpf, cpt from the sensor's netftcalapi.xml).
+struct Wrench {
+  std::array<double, 3> force{}, torque{};
+};
+Wrench scale(const Record& r, double counts_per_force, double counts_per_torque);
+
+/// Status word bits (ATI manual 9610-05 4.8): name for each set bit.
+std::vector<std::string> statusBitNames(uint32_t status);
+/// True when a bit that means the data cannot be trusted is set (everything but busy and the latched monitor flag).
+bool statusIsError(uint32_t status);
+
+/// Classifies rdt_sequence numbers as they arrive (uint32 wrap-around handled).
+class SequenceTracker {
+ public:
+  enum class Kind { First, InOrder, Gap, Duplicate, Late };
+  /// `lost` gets the number of records skipped for a Gap.
+  Kind update(uint32_t rdt_sequence, uint32_t* lost = nullptr);
+  void reset() { have_ = false; }
+  unsigned long lost() const { return lost_; }
+  unsigned long duplicates() const { return duplicates_; }
+  unsigned long late() const { return late_; }
+  uint32_t last() const { return last_; }
+
+ private:
+  bool have_{false};
+  uint32_t last_{0};
+  unsigned long lost_{0}, duplicates_{0}, late_{0};
+};
+
+}  // namespace rdt
+}  // namespace core
+}  // namespace fuzzy_walker

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# libFuzzer targets under ASan + UBSan (clang, libclang-rt-14-dev). Usage: scripts/fuzz.sh ranger [runs]
+# Not part of the test command; run by hand or in a nightly job.
+set -euo pipefail
+source "$(dirname "$0")/common.sh"
+target="${1:-ranger}"
+runs="${2:-1000000}"
+out="$ws/fuzz"
+mkdir -p "$out/corpus_$target"
+case "$target" in
+  ranger)
+    sources=(test/fuzz/fuzz_ranger_feedback.cpp src/core/ranger_protocol.cpp src/core/ackermann.cpp
+             src/io/can_bus.cpp src/io/ranger_driver.cpp) ;;
+  *) echo "unknown target $target (known: ranger)"; exit 2 ;;
+esac
+cd "$here"
+clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -Iinclude \
+  -I/usr/include/eigen3 "${sources[@]}" -o "$out/fuzz_$target" -lpthread
+"$out/fuzz_$target" -runs="$runs" -max_len=512 "$out/corpus_$target"

@@ -1,0 +1,115 @@
+#include "fuzzy_walker/core/rdt_protocol.h"
+
+namespace fuzzy_walker {
+namespace core {
+namespace rdt {
+namespace {
+void put16(uint8_t* p, uint16_t v) {
+  p[0] = static_cast<uint8_t>(v >> 8);
+  p[1] = static_cast<uint8_t>(v);
+}
+void put32(uint8_t* p, uint32_t v) {
+  p[0] = static_cast<uint8_t>(v >> 24);
+  p[1] = static_cast<uint8_t>(v >> 16);
+  p[2] = static_cast<uint8_t>(v >> 8);
+  p[3] = static_cast<uint8_t>(v);
+}
+uint32_t get32(const uint8_t* p) {
+  return static_cast<uint32_t>(p[0]) << 24 | static_cast<uint32_t>(p[1]) << 16 | static_cast<uint32_t>(p[2]) << 8 | p[3];
+}
+}  // namespace
+
+std::array<uint8_t, 8> encodeRequest(uint16_t command, uint32_t sample_count) {
+  std::array<uint8_t, 8> r{};
+  put16(&r[0], kHeader);
+  put16(&r[2], command);
+  put32(&r[4], sample_count);
+  return r;
+}
+
+bool decodeRequest(const uint8_t* d, std::size_t len, uint16_t* command, uint32_t* sample_count) {
+  if (len != 8 || (d[0] << 8 | d[1]) != kHeader) return false;
+  *command = static_cast<uint16_t>(d[2] << 8 | d[3]);
+  *sample_count = get32(d + 4);
+  return true;
+}
+
+void encodeRecord(const Record& r, uint8_t* out) {
+  put32(out, r.rdt_sequence);
+  put32(out + 4, r.ft_sequence);
+  put32(out + 8, r.status);
+  for (int i = 0; i < 6; ++i) put32(out + 12 + 4 * i, static_cast<uint32_t>(r.counts[i]));
+}
+
+Parse decodePacket(const uint8_t* d, std::size_t len, std::vector<Record>* out) {
+  out->clear();
+  if (len == 0 || len % kRecordSize != 0 || len / kRecordSize > kMaxRecords) return Parse::BadLength;
+  for (std::size_t off = 0; off < len; off += kRecordSize) {
+    Record r;
+    r.rdt_sequence = get32(d + off);
+    r.ft_sequence = get32(d + off + 4);
+    r.status = get32(d + off + 8);
+    for (int i = 0; i < 6; ++i) r.counts[i] = static_cast<int32_t>(get32(d + off + 12 + 4 * i));
+    out->push_back(r);
+  }
+  return Parse::Ok;
+}
+
+Wrench scale(const Record& r, double cpf, double cpt) {
+  Wrench w;
+  for (int i = 0; i < 3; ++i) {
+    w.force[i] = r.counts[i] / cpf;
+    w.torque[i] = r.counts[3 + i] / cpt;
+  }
+  return w;
+}
+
+std::vector<std::string> statusBitNames(uint32_t status) {
+  static const struct { int bit; const char* name; } kBits[] = {
+      {0, "temperature out of range"}, {1, "supply voltage out of range"}, {2, "broken gage"}, {3, "busy"},
+      {5, "other error"}, {16, "monitor condition latched"}, {27, "gage out of range"}, {28, "simulated error"},
+      {29, "calibration checksum error"}, {30, "F/T out of range"}, {31, "error"}};
+  std::vector<std::string> names;
+  uint32_t known = 0;
+  for (const auto& b : kBits) {
+    known |= 1u << b.bit;
+    if (status & (1u << b.bit)) names.push_back(b.name);
+  }
+  if (status & ~known) names.push_back("reserved bits set");
+  return names;
+}
+
+bool statusIsError(uint32_t status) {
+  const uint32_t informational = (1u << 3) | (1u << 16);
+  return (status & ~informational) != 0;
+}
+
+SequenceTracker::Kind SequenceTracker::update(uint32_t seq, uint32_t* lost) {
+  if (lost) *lost = 0;
+  if (!have_) {
+    have_ = true;
+    last_ = seq;
+    return Kind::First;
+  }
+  const int32_t d = static_cast<int32_t>(seq - last_);  // modular: survives the uint32 wrap
+  if (d == 1) {
+    last_ = seq;
+    return Kind::InOrder;
+  }
+  if (d == 0) {
+    ++duplicates_;
+    return Kind::Duplicate;
+  }
+  if (d < 0) {
+    ++late_;
+    return Kind::Late;
+  }
+  lost_ += static_cast<unsigned long>(d - 1);
+  if (lost) *lost = static_cast<uint32_t>(d - 1);
+  last_ = seq;
+  return Kind::Gap;
+}
+
+}  // namespace rdt
+}  // namespace core
+}  // namespace fuzzy_walker

@@ -1,0 +1,300 @@
+// ATI Axia80 / Net F/T driver over RDT (UDP 49152): a receive thread streams every record at the sensor's
+// rate, with sequence tracking, calibration from the sensor's XML, tare, diagnostics and a healthy signal.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <std_srvs/Trigger.h>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <mutex>
+#include <pluginlib/class_list_macros.hpp>
+#include <thread>
+#include <vector>
+
+#include "fuzzy_walker/core/rdt_protocol.h"
+#include "fuzzy_walker/io/netft_calibration.h"
+
+namespace fuzzy_walker {
+
+namespace rdt = core::rdt;
+
+class FtDriverNodelet : public nodelet::Nodelet {
+ public:
+  ~FtDriverNodelet() override {
+    running_ = false;
+    if (rx_.joinable()) rx_.join();
+    if (fd_ >= 0) {
+      sendCommand(rdt::kStop);  // leave the sensor quiet, unlike the public drivers
+      ::close(fd_);
+    }
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string mode, tare_mode;
+    pnh.param<std::string>("address", address_, "192.168.1.1");
+    pnh.param("port", port_, static_cast<int>(rdt::kPort));
+    pnh.param<std::string>("mode", mode, "realtime");
+    pnh.param<std::string>("tare_mode", tare_mode, "software");
+    pnh.param<std::string>("calibration_url", calibration_url_, "http://" + address_ + "/netftcalapi.xml");
+    pnh.param("counts_per_force", cal_.counts_per_force, 0.0);
+    pnh.param("counts_per_torque", cal_.counts_per_torque, 0.0);
+    pnh.param<std::string>("frame_id", frame_id_, "ft_sensor");
+    pnh.param("decimation", decimation_, 1);
+    pnh.param("timeout", timeout_, 0.05);
+    pnh.param("ft_rate", ft_rate_, 7812.0);
+    pnh.param("tare_samples", tare_samples_, 100);
+    pnh.param("rcvbuf", rcvbuf_, 4 << 20);
+    if ((mode != "realtime" && mode != "buffered") || (tare_mode != "software" && tare_mode != "host") ||
+        decimation_ < 1 || !(timeout_ > 0.0) || !(ft_rate_ > 0.0) || tare_samples_ < 1 || port_ <= 0 || port_ > 65535 ||
+        !std::isfinite(cal_.counts_per_force) || !std::isfinite(cal_.counts_per_torque) || cal_.counts_per_force < 0 ||
+        cal_.counts_per_torque < 0) {
+      NODELET_FATAL("ft_driver: bad parameters (mode realtime|buffered, tare_mode software|host, decimation >= 1, "
+                    "timeout > 0 s, ft_rate > 0 Hz, counts_per_* >= 0); not starting: ft/healthy stays false");
+      return;
+    }
+    start_command_ = mode == "buffered" ? rdt::kStartBuffered : rdt::kStartRealtime;
+    software_tare_ = tare_mode == "software";
+    if (!openSocket()) return;
+    pub_ = nh.advertise<geometry_msgs::WrenchStamped>("ft/raw", 200);
+    healthy_pub_ = nh.advertise<std_msgs::Bool>("ft/healthy", 2, true);
+    tare_srv_ = nh.advertiseService("ft/sensor_tare", &FtDriverNodelet::tare, this);
+    updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
+    updater_->setHardwareID("netft@" + address_);
+    updater_->add("ft_sensor", this, &FtDriverNodelet::diagnose);
+    running_ = true;
+    rx_ = std::thread(&FtDriverNodelet::receiveLoop, this);  // calibration fetch and streaming never block onInit
+    health_timer_ = nh.createWallTimer(ros::WallDuration(0.005), &FtDriverNodelet::healthTick, this);
+    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->update(); });
+  }
+
+  bool openSocket() {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in sa{};
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons(static_cast<uint16_t>(port_));
+    if (fd_ < 0 || ::inet_pton(AF_INET, address_.c_str(), &sa.sin_addr) != 1 ||
+        ::connect(fd_, reinterpret_cast<sockaddr*>(&sa), sizeof(sa)) < 0) {
+      NODELET_FATAL("ft_driver: cannot open UDP to %s:%d (%s); not starting", address_.c_str(), port_, std::strerror(errno));
+      return false;
+    }
+    // a large receive buffer absorbs scheduling hiccups at 7.8 kHz without dropping datagrams
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf_, sizeof(rcvbuf_));
+    return true;
+  }
+
+  bool sendCommand(uint16_t command) {
+    const auto req = rdt::encodeRequest(command, 0);
+    return ::send(fd_, req.data(), req.size(), 0) == static_cast<ssize_t>(req.size());
+  }
+
+  void drain() {
+    uint8_t buf[2048];
+    while (::recv(fd_, buf, sizeof(buf), MSG_DONTWAIT) > 0) {
+    }
+  }
+
+  static double wallNow() { return ros::WallTime::now().toSec(); }
+
+  void receiveLoop() {
+    if (cal_.counts_per_force <= 0 || cal_.counts_per_torque <= 0) {
+      std::string error;
+      io::NetFtCalibration fetched;
+      while (running_ && !io::fetchNetFtCalibration(calibration_url_, 1.0, &fetched, &error)) {
+        NODELET_ERROR_THROTTLE(5.0, "ft_driver: calibration unavailable (%s); set ~counts_per_force and "
+                               "~counts_per_torque to override. Retrying.", error.c_str());
+        for (int i = 0; i < 20 && running_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+      if (!running_) return;
+      if (cal_.counts_per_force <= 0) cal_.counts_per_force = fetched.counts_per_force;
+      if (cal_.counts_per_torque <= 0) cal_.counts_per_torque = fetched.counts_per_torque;
+      NODELET_INFO("ft_driver: calibration from %s: %g counts/N, %g counts/N m", calibration_url_.c_str(),
+                   cal_.counts_per_force, cal_.counts_per_torque);
+    }
+    calibrated_ = true;
+    drain();  // old datagrams would only add latency
+    constexpr int kBatch = 64;
+    std::vector<std::array<uint8_t, 2048>> bufs(kBatch);
+    std::vector<mmsghdr> msgs(kBatch);
+    std::vector<iovec> iov(kBatch);
+    std::vector<rdt::Record> records;
+    double last_start = -1e9;
+    while (running_) {
+      const double now = wallNow();
+      // (re)start streaming: at start-up and whenever the sensor went silent (power cycle, cable)
+      if (now - last_record_.load() > timeout_ * 4 && now - last_start > 0.5) {
+        sendCommand(start_command_);
+        last_start = now;
+      }
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      for (int i = 0; i < kBatch; ++i) {
+        iov[i] = iovec{bufs[i].data(), bufs[i].size()};
+        std::memset(&msgs[i], 0, sizeof(mmsghdr));
+        msgs[i].msg_hdr.msg_iov = &iov[i];
+        msgs[i].msg_hdr.msg_iovlen = 1;
+      }
+      const int n = ::recvmmsg(fd_, msgs.data(), kBatch, MSG_DONTWAIT, nullptr);
+      const double received = wallNow();
+      for (int i = 0; i < n; ++i) {
+        const bool truncated = msgs[i].msg_hdr.msg_flags & MSG_TRUNC;
+        if (truncated || rdt::decodePacket(bufs[i].data(), msgs[i].msg_len, &records) != rdt::Parse::Ok) {
+          ++malformed_;
+          continue;
+        }
+        for (const rdt::Record& r : records) handle(r, received);
+      }
+    }
+  }
+
+  // Stamp: host receive time, but the jitter of the socket is removed by placing each record on the sensor's
+  // own sample clock (ft_sequence / ft_rate) shifted by the smallest recently seen receive delay.
+  ros::Time stampFor(uint32_t ft_sequence, double received) {
+    if (!have_clock_) {
+      have_clock_ = true;
+      ft_base_ = ft_sequence;
+      offset_ = received;
+    }
+    const double sensor_time = static_cast<int32_t>(ft_sequence - ft_base_) / ft_rate_;
+    const double offset = received - sensor_time;
+    // follow a smaller delay at once, a larger one slowly (clock drift, or a re-anchored stream)
+    offset_ = offset < offset_ ? offset : offset_ + 0.001 * (offset - offset_);
+    if (std::fabs(offset - offset_) > 0.5) offset_ = offset;  // sensor restarted its counter
+    return ros::Time(sensor_time + offset_);
+  }
+
+  void handle(const rdt::Record& r, double received) {
+    uint32_t lost = 0;
+    const rdt::SequenceTracker::Kind kind = tracker_.update(r.rdt_sequence, &lost);
+    if (kind == rdt::SequenceTracker::Kind::Duplicate || kind == rdt::SequenceTracker::Kind::Late) return;
+    if (kind == rdt::SequenceTracker::Kind::First && r.rdt_sequence == 1) have_clock_ = false;
+    status_ = r.status;
+    last_record_ = received;
+    ++records_;
+    const rdt::Wrench w = rdt::scale(r, cal_.counts_per_force, cal_.counts_per_torque);
+    std::array<double, 6> v{w.force[0], w.force[1], w.force[2], w.torque[0], w.torque[1], w.torque[2]};
+    {
+      std::lock_guard<std::mutex> lock(bias_mutex_);
+      recent_.push_back(v);
+      while (static_cast<int>(recent_.size()) > tare_samples_) recent_.pop_front();
+      for (int i = 0; i < 6; ++i) v[i] -= bias_[i];
+    }
+    const ros::Time stamp = stampFor(r.ft_sequence, received);
+    if (rdt::statusIsError(r.status) || ++decimation_count_ % decimation_ != 0) return;  // never publish suspect data
+    geometry_msgs::WrenchStamped::Ptr m(new geometry_msgs::WrenchStamped);
+    m->header.stamp = stamp;
+    m->header.frame_id = frame_id_;
+    m->wrench.force.x = v[0];
+    m->wrench.force.y = v[1];
+    m->wrench.force.z = v[2];
+    m->wrench.torque.x = v[3];
+    m->wrench.torque.y = v[4];
+    m->wrench.torque.z = v[5];
+    pub_.publish(geometry_msgs::WrenchStamped::ConstPtr(m));
+    ++published_;
+  }
+
+  bool tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    if (software_tare_) {
+      res.success = sendCommand(rdt::kSetSoftwareBias);
+      res.message = res.success ? "software bias (0x0042) sent to the sensor" : "could not send 0x0042";
+      return true;
+    }
+    std::lock_guard<std::mutex> lock(bias_mutex_);
+    if (static_cast<int>(recent_.size()) < tare_samples_) {
+      res.success = false;
+      res.message = "need " + std::to_string(tare_samples_) + " recent samples, have " + std::to_string(recent_.size());
+      return true;
+    }
+    std::array<double, 6> sum{};
+    for (const auto& s : recent_)
+      for (int i = 0; i < 6; ++i) sum[i] += s[i];
+    for (int i = 0; i < 6; ++i) bias_[i] = sum[i] / recent_.size();
+    res.success = true;
+    res.message = "host bias set from " + std::to_string(recent_.size()) + " samples";
+    return true;
+  }
+
+  void healthTick(const ros::WallTimerEvent&) {
+    const double silence = wallNow() - last_record_.load();
+    const bool healthy = calibrated_ && silence <= timeout_ && !rdt::statusIsError(status_.load());
+    if (healthy != last_healthy_ || ++health_ticks_ % 20 == 0 || !have_healthy_) {
+      std_msgs::Bool::Ptr b(new std_msgs::Bool);
+      b->data = healthy;
+      healthy_pub_.publish(std_msgs::Bool::ConstPtr(b));
+      if (have_healthy_ && healthy != last_healthy_) {
+        if (healthy) NODELET_INFO("ft_driver: streaming");
+        else NODELET_WARN("ft_driver: unhealthy (%s)", silence > timeout_ ? "silent" : "status error");
+      }
+    }
+    have_healthy_ = true;
+    last_healthy_ = healthy;
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& d) {
+    const double now = wallNow();
+    const uint32_t status = status_.load();
+    const double since = now - last_record_.load();
+    const unsigned long records = records_.load();
+    const double rate = now > last_diag_ ? (records - last_records_) / (now - last_diag_) : 0.0;
+    last_diag_ = now;
+    last_records_ = records;
+    if (!calibrated_) d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no calibration (" + calibration_url_ + ")");
+    else if (since > timeout_) d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no data");
+    else if (rdt::statusIsError(status)) d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "sensor status error");
+    else d.summary(diagnostic_msgs::DiagnosticStatus::OK, "streaming");
+    d.addf("rate_hz", "%.1f", rate);
+    d.add("records", records);
+    d.add("published", published_.load());
+    d.add("lost", tracker_.lost());
+    d.add("duplicates", tracker_.duplicates());
+    d.add("out_of_order", tracker_.late());
+    d.add("malformed_packets", malformed_.load());
+    d.addf("status_word", "0x%08x", status);
+    std::string bits;
+    for (const std::string& b : rdt::statusBitNames(status)) bits += (bits.empty() ? "" : ", ") + b;
+    d.add("status_bits", bits.empty() ? "none" : bits);
+    d.addf("time_since_last_sample_s", "%.4f", since > 1e8 ? -1.0 : since);
+  }
+
+  std::string address_, calibration_url_, frame_id_;
+  int port_{rdt::kPort}, decimation_{1}, tare_samples_{100}, rcvbuf_{4 << 20}, fd_{-1};
+  double timeout_{0.05}, ft_rate_{7812.0};
+  uint16_t start_command_{rdt::kStartRealtime};
+  bool software_tare_{true};
+  io::NetFtCalibration cal_;
+  std::atomic<bool> running_{false}, calibrated_{false};
+  std::thread rx_;
+  rdt::SequenceTracker tracker_;
+  std::atomic<uint32_t> status_{0};
+  std::atomic<double> last_record_{-1e9};
+  std::atomic<unsigned long> records_{0}, published_{0}, malformed_{0};
+  unsigned long decimation_count_{0}, health_ticks_{0}, last_records_{0};
+  bool have_clock_{false}, have_healthy_{false}, last_healthy_{false};
+  uint32_t ft_base_{0};
+  double offset_{0}, last_diag_{0};
+  std::mutex bias_mutex_;
+  std::deque<std::array<double, 6>> recent_;
+  std::array<double, 6> bias_{};
+  ros::Publisher pub_, healthy_pub_;
+  ros::ServiceServer tare_srv_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::WallTimer health_timer_, diag_timer_;
+};
+
+}  // namespace fuzzy_walker
+
+PLUGINLIB_EXPORT_CLASS(fuzzy_walker::FtDriverNodelet, nodelet::Nodelet)
