@@ -11,11 +11,14 @@ set(FW_WARNINGS -Wall -Wextra -Werror)
 
 set(FW_CATKIN_COMPONENTS
   roscpp nodelet dynamic_reconfigure message_generation std_msgs std_srvs
-  geometry_msgs visualization_msgs nav_msgs sensor_msgs diagnostic_updater tf2 tf2_ros tf2_geometry_msgs)
+  geometry_msgs visualization_msgs nav_msgs sensor_msgs diagnostic_updater tf2 tf2_ros tf2_geometry_msgs
+  message_filters cv_bridge)
+find_package(OpenCV REQUIRED COMPONENTS core calib3d)
 find_package(catkin REQUIRED COMPONENTS ${FW_CATKIN_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 
-add_message_files(FILES Keypoint3D.msg Skeleton.msg Abduction.msg HandleInput.msg ControllerState.msg)
+add_message_files(FILES Keypoint3D.msg Skeleton.msg Keypoint2D.msg Keypoints2D.msg Abduction.msg HandleInput.msg
+  ControllerState.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # must precede catkin_package()
 generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg)
@@ -40,6 +43,7 @@ add_library(${PROJECT_NAME}_core
   src/core/ranger_protocol.cpp
   src/core/ackermann.cpp
   src/core/rdt_protocol.cpp
+  src/core/keypoints.cpp
 )
 
 # Transports and device links: ROS-free too, but they touch the OS (SocketCAN, UDP), so they are kept apart.
@@ -71,10 +75,11 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/walker_viz.cpp
   src/nodelets/ranger_base.cpp
   src/nodelets/ft_driver.cpp
+  src/nodelets/keypoint_depth_input.cpp
   src/sim/sim_ranger_base.cpp
 )
 add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
-target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${catkin_LIBRARIES} ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FW_WARNINGS})
 
 # simulated F/T sensor (RDT over UDP, calibration over HTTP) for tests, benchmarks and the simulator
@@ -130,7 +135,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/ackermann_test.cpp
     test/unit/ranger_driver_test.cpp
     test/unit/rdt_protocol_test.cpp
-    test/unit/netft_calibration_test.cpp)
+    test/unit/netft_calibration_test.cpp
+    test/unit/keypoints_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core ${PROJECT_NAME}_io)
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${FW_WARNINGS})
 

@@ -26,4 +26,7 @@
   <class name="fuzzy_walker/FtDriver" type="fuzzy_walker::FtDriverNodelet" base_class_type="nodelet::Nodelet">
     <description>ATI Axia80 / Net F/T over RDT (UDP): every record as ft/raw, tare, diagnostics, ft/healthy.</description>
   </class>
+  <class name="fuzzy_walker/KeypointDepthInput" type="fuzzy_walker::KeypointDepthInputNodelet" base_class_type="nodelet::Nodelet">
+    <description>Generic detector input: 2D BODY_18 keypoints + aligned depth + CameraInfo to a 3D skeleton (body/skeleton_raw).</description>
+  </class>
 </library>

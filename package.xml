@@ -32,6 +32,9 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <depend>message_filters</depend>
+  <depend>cv_bridge</depend>
+  <depend>libopencv-dev</depend>
   <depend>libcurl</depend>
   <depend>tinyxml2</depend>
   <exec_depend>rospy</exec_depend>

@@ -1,6 +1,6 @@
 <launch>
   <!-- Loads fuzzy_walker/FtDriver (ATI Axia80 / Net F/T over RDT) into an existing nodelet manager. -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="address" default="192.168.1.1" doc="sensor IP"/>
   <arg name="calibration_url" default="http://$(arg address)/netftcalapi.xml"/>
   <arg name="mode" default="realtime" doc="realtime (0x0002) or buffered (0x0003)"/>

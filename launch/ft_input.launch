@@ -1,6 +1,6 @@
 <launch>
   <!-- Loads fuzzy_walker/FtInput into an existing nodelet manager. -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="force_axis" default="x" doc="walker-frame axis of the push force: x, y or z"/>
   <arg name="force_sign" default="1.0" doc="+1 or -1"/>

@@ -1,6 +1,6 @@
 <launch>
   <!-- Loads fuzzy_walker/FuzzyController into an existing nodelet manager, with a user profile. -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="user" default="5" doc="paper user 1-5, loads config/users/userN.yaml"/>
   <arg name="profile" default="$(find fuzzy_walker)/config/users/user$(arg user).yaml" doc="or any profile YAML"/>

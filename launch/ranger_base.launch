@@ -1,6 +1,6 @@
 <launch>
   <!-- Loads fuzzy_walker/RangerBase (CAN base output) into an existing nodelet manager. -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="interface" default="socketcan" doc="socketcan (can0 on the walker) or inproc (simulator)"/>
   <arg name="can_device" default="can0"/>
   <arg name="cmd_topic" default="cmd/vel" doc="the command the base executes"/>

@@ -1,6 +1,6 @@
 <launch>
   <!-- Loads fuzzy_walker/WalkerViz into an existing nodelet manager. -->
-  <arg name="manager" doc="name of the nodelet manager to load into"/>
+  <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="base_frame" default="base_link"/>
   <node pkg="nodelet" type="nodelet" name="walker_viz" args="load fuzzy_walker/WalkerViz $(arg manager)" output="screen">
     <param name="base_frame" value="$(arg base_frame)"/>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# libFuzzer targets under ASan + UBSan (clang, libclang-rt-14-dev). Usage: scripts/fuzz.sh ranger [runs]
+# libFuzzer targets under ASan + UBSan (clang, libclang-rt-14-dev). Usage: scripts/fuzz.sh ranger|rdt [runs]
 # Not part of the test command; run by hand or in a nightly job.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
@@ -11,7 +11,9 @@ case "$target" in
   ranger)
     sources=(test/fuzz/fuzz_ranger_feedback.cpp src/core/ranger_protocol.cpp src/core/ackermann.cpp
              src/io/can_bus.cpp src/io/ranger_driver.cpp) ;;
-  *) echo "unknown target $target (known: ranger)"; exit 2 ;;
+  rdt)
+    sources=(test/fuzz/fuzz_rdt_packet.cpp src/core/rdt_protocol.cpp) ;;
+  *) echo "unknown target $target (known: ranger, rdt)"; exit 2 ;;
 esac
 cd "$here"
 clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -Iinclude \

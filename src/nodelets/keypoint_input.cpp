@@ -11,6 +11,8 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "fuzzy_walker/Skeleton.h"
+#include "fuzzy_walker/core/keypoints.h"
+#include "fuzzy_walker/ros/conversions.h"
 
 namespace fuzzy_walker {
 
@@ -21,6 +23,15 @@ class KeypointInputNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     pnh.param("min_confidence", min_confidence_, 0.3);
+    double max_jump;
+    int reacquire;
+    pnh.param("max_jump", max_jump, 0.25);
+    pnh.param("reacquire", reacquire, 5);
+    if (!(max_jump > 0.0) || reacquire < 1 || !(min_confidence_ >= 0.0 && min_confidence_ <= 1.0)) {
+      NODELET_FATAL("keypoint_input: max_jump > 0 m, reacquire >= 1, min_confidence in [0, 1]; not starting");
+      return;
+    }
+    plausibility_.setLimits(max_jump, reacquire);
     tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
     tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_);
     pub_ = nh.advertise<Skeleton>("body/skeleton", 5);
@@ -35,32 +46,40 @@ class KeypointInputNodelet : public nodelet::Nodelet {
   void skeletonCb(const Skeleton::ConstPtr& msg) {
     bool consistent = msg->header.frame_id == base_frame_;
     for (const Keypoint3D& k : msg->keypoints) consistent = consistent && (k.valid == usable(k));
-    if (consistent) {  // already what downstream needs: forward the same message, no copy
-      pub_.publish(msg);
-      return;
-    }
-    Skeleton::Ptr out(new Skeleton(*msg));
-    out->header.frame_id = base_frame_;
-    geometry_msgs::TransformStamped t;
-    const bool transform = msg->header.frame_id != base_frame_;
-    if (transform) {
-      try {
-        t = tf_buffer_->lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0));
-      } catch (const tf2::TransformException& e) {
-        NODELET_WARN_THROTTLE(1.0, "keypoint_input: no transform %s <- %s (%s); skeleton dropped", base_frame_.c_str(),
-                              msg->header.frame_id.c_str(), e.what());
-        return;
+    Skeleton::Ptr out;
+    if (!consistent) {
+      out.reset(new Skeleton(*msg));
+      out->header.frame_id = base_frame_;
+      geometry_msgs::TransformStamped t;
+      const bool transform = msg->header.frame_id != base_frame_;
+      if (transform) {
+        try {
+          t = tf_buffer_->lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0));
+        } catch (const tf2::TransformException& e) {
+          NODELET_WARN_THROTTLE(1.0, "keypoint_input: no transform %s <- %s (%s); skeleton dropped", base_frame_.c_str(),
+                                msg->header.frame_id.c_str(), e.what());
+          return;
+        }
+      }
+      for (Keypoint3D& k : out->keypoints) {
+        k.valid = usable(k);
+        if (k.valid && transform) tf2::doTransform(k.position, k.position, t);
       }
     }
-    for (Keypoint3D& k : out->keypoints) {
-      k.valid = usable(k);
-      if (k.valid && transform) tf2::doTransform(k.position, k.position, t);
+    // frame-to-frame plausibility, in the walker frame
+    const Skeleton& current = out ? *out : *msg;
+    core::Skeleton3 s = toCore(current);
+    if (plausibility_.apply(&s) > 0) {
+      if (!out) out.reset(new Skeleton(*msg));
+      for (int j = 0; j < core::BODY18_COUNT; ++j) out->keypoints[j].valid = s[j].valid;
     }
-    pub_.publish(Skeleton::ConstPtr(out));
+    if (out) pub_.publish(Skeleton::ConstPtr(out));
+    else pub_.publish(msg);  // already what downstream needs: forward the same message, no copy
   }
 
   std::string base_frame_;
   double min_confidence_{0.3};
+  core::PlausibilityFilter plausibility_;
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::shared_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Publisher pub_;
