@@ -18,10 +18,10 @@ find_package(catkin REQUIRED COMPONENTS ${FW_CATKIN_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 
 add_message_files(FILES Keypoint3D.msg Skeleton.msg Keypoint2D.msg Keypoints2D.msg Abduction.msg HandleInput.msg
-  ControllerState.msg)
+  ControllerState.msg SafetyState.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # must precede catkin_package()
-generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg)
+generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg cfg/Safety.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -44,6 +44,7 @@ add_library(${PROJECT_NAME}_core
   src/core/ackermann.cpp
   src/core/rdt_protocol.cpp
   src/core/keypoints.cpp
+  src/core/safety.cpp
 )
 
 # Transports and device links: ROS-free too, but they touch the OS (SocketCAN, UDP), so they are kept apart.
@@ -76,11 +77,27 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/ranger_base.cpp
   src/nodelets/ft_driver.cpp
   src/nodelets/keypoint_depth_input.cpp
+  src/nodelets/safety_supervisor.cpp
   src/sim/sim_ranger_base.cpp
 )
 add_dependencies(${PROJECT_NAME}_nodelets ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${catkin_LIBRARIES} ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_nodelets PRIVATE ${FW_WARNINGS})
+
+# ZED ROS 1 wrapper v3.x adapter: only where a zed_interfaces package exists (the test command supplies a
+# fixture with the v3.x definitions, test/fixtures/zed_interfaces)
+find_package(zed_interfaces QUIET)
+if(zed_interfaces_FOUND)
+  message(STATUS "zed_interfaces found: building the ZED body-tracking adapter")
+  add_library(${PROJECT_NAME}_zed src/nodelets/zed_body_input.cpp)
+  target_include_directories(${PROJECT_NAME}_zed PRIVATE ${zed_interfaces_INCLUDE_DIRS})
+  add_dependencies(${PROJECT_NAME}_zed ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+  target_link_libraries(${PROJECT_NAME}_zed ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  target_compile_options(${PROJECT_NAME}_zed PRIVATE ${FW_WARNINGS})
+  install(TARGETS ${PROJECT_NAME}_zed LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+else()
+  message(STATUS "zed_interfaces not found: the ZED adapter is not built")
+endif()
 
 # simulated F/T sensor (RDT over UDP, calibration over HTTP) for tests, benchmarks and the simulator
 add_executable(sim_ft_sensor src/sim/sim_ft_sensor.cpp)
@@ -117,7 +134,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml zed_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch cfg config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/synthetic_inputs DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -136,7 +153,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/ranger_driver_test.cpp
     test/unit/rdt_protocol_test.cpp
     test/unit/netft_calibration_test.cpp
-    test/unit/keypoints_test.cpp)
+    test/unit/keypoints_test.cpp
+    test/unit/safety_test.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core ${PROJECT_NAME}_io)
   target_compile_options(${PROJECT_NAME}_core_test PRIVATE ${FW_WARNINGS})
 
@@ -158,4 +176,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t ${FW_ROSTESTS})
     add_rostest(${t} DEPENDENCIES ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_test_nodelets)
   endforeach()
+  if(zed_interfaces_FOUND)
+    add_rostest(test/integration/zed/zed_input.test DEPENDENCIES ${PROJECT_NAME}_zed)
+  endif()
 endif()

@@ -29,4 +29,7 @@
   <class name="fuzzy_walker/KeypointDepthInput" type="fuzzy_walker::KeypointDepthInputNodelet" base_class_type="nodelet::Nodelet">
     <description>Generic detector input: 2D BODY_18 keypoints + aligned depth + CameraInfo to a 3D skeleton (body/skeleton_raw).</description>
   </class>
+  <class name="fuzzy_walker/SafetySupervisor" type="fuzzy_walker::SafetySupervisorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Owns the final command (cmd/vel to cmd/safe): fault rules, e-stop, degraded mode, limits.</description>
+  </class>
 </library>

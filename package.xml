@@ -54,6 +54,7 @@
        shipped library) and Google Benchmark. scripts/setup.sh installs them. -->
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <nodelet plugin="${prefix}/zed_plugins.xml"/>
     <nodelet plugin="${prefix}/test/integration/test_nodelets.xml"/>
   </export>
 </package>

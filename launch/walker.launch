@@ -10,6 +10,7 @@
   <arg name="scenario" default="straight" doc="synthetic intent: left, straight, right or idle"/>
   <arg name="base" default="sim" doc="sim (simulated Ranger on an in-process CAN wire), can (the real base on can_device) or none"/>
   <arg name="can_device" default="can0"/>
+  <arg name="safety" default="true" doc="the safety supervisor between the controllers and the base (cmd/vel to cmd/safe)"/>
   <arg name="manager" default="walker_manager"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="ft_frame" default="ft_sensor"/>
@@ -60,7 +61,11 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="interface" value="$(eval 'socketcan' if base == 'can' else 'inproc')"/>
     <arg name="can_device" value="$(arg can_device)"/>
-    <arg name="cmd_topic" value="cmd/vel"/>
+    <arg name="cmd_topic" value="$(eval 'cmd/safe' if safety else 'cmd/vel')"/>
+  </include>
+  <include if="$(arg safety)" file="$(find fuzzy_walker)/launch/safety_supervisor.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="require_base" value="$(eval base != 'none')"/>
   </include>
   <node if="$(eval base == 'sim')" pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase $(arg manager)"/>
 

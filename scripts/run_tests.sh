@@ -5,6 +5,7 @@ set -uo pipefail
 source "$(dirname "$0")/common.sh"
 results="$ws/build/test_results"
 
+export FW_ZED_FIXTURE=1
 "$here/scripts/build.sh" all tests || { echo "build failed"; echo "0 passed, 1 failed"; exit 1; }
 rm -rf "$results"
 mkdir -p "$results/fuzzy_walker"

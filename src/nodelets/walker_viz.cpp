@@ -13,6 +13,7 @@
 
 #include "fuzzy_walker/Abduction.h"
 #include "fuzzy_walker/ControllerState.h"
+#include "fuzzy_walker/SafetyState.h"
 #include "fuzzy_walker/Skeleton.h"
 #include "fuzzy_walker/core/body18.h"
 
@@ -57,6 +58,7 @@ class WalkerVizNodelet : public nodelet::Nodelet {
         "cmd/vel", 2, [this](const geometry_msgs::TwistStamped::ConstPtr& m) { cmd_ = m; }));
     subs_.push_back(nh.subscribe<ControllerState>("controller/state", 2,
                                                   [this](const ControllerState::ConstPtr& m) { state_ = m; }));
+    subs_.push_back(nh.subscribe<SafetyState>("safety/state", 2, [this](const SafetyState::ConstPtr& m) { safety_ = m; }));
     timer_ = nh.createTimer(ros::Duration(1.0 / rate), &WalkerVizNodelet::tick, this);
   }
 
@@ -80,6 +82,7 @@ class WalkerVizNodelet : public nodelet::Nodelet {
     addSkeleton(out.get());
     addWrench(out.get());
     addCommand(out.get());
+    addSafety(out.get());
     pub_.publish(visualization_msgs::MarkerArray::ConstPtr(out));
   }
 
@@ -203,6 +206,18 @@ class WalkerVizNodelet : public nodelet::Nodelet {
     out->markers.push_back(text);
   }
 
+  void addSafety(visualization_msgs::MarkerArray* out) const {
+    if (!safety_) return;
+    visualization_msgs::Marker text = marker("safety_state", visualization_msgs::Marker::TEXT_VIEW_FACING, base_frame_);
+    text.scale.z = 0.09;
+    text.pose.position.x = 0.45;
+    text.pose.position.z = 0.9;
+    const bool ok = safety_->rule == "ok";
+    text.color = ok ? color(0.3f, 1.0f, 0.3f) : (safety_->degraded ? color(1.0f, 0.8f, 0.1f) : color(1.0f, 0.2f, 0.2f));
+    text.text = ok ? "safety: ok" : "safety: " + safety_->rule + " - " + safety_->reason;
+    out->markers.push_back(text);
+  }
+
   std::string base_frame_;
   double force_scale_{0.01}, horizon_{2.0};
   Skeleton::ConstPtr skeleton_;
@@ -210,6 +225,7 @@ class WalkerVizNodelet : public nodelet::Nodelet {
   geometry_msgs::WrenchStamped::ConstPtr wrench_;
   geometry_msgs::TwistStamped::ConstPtr cmd_;
   ControllerState::ConstPtr state_;
+  SafetyState::ConstPtr safety_;
   ros::Publisher pub_;
   std::vector<ros::Subscriber> subs_;
   ros::Timer timer_;

@@ -1,0 +1,71 @@
+#pragma once
+// The last word on the command towards the base: fault rules, limits and rate limiting. ROS-free, explicit time.
+#include <string>
+
+namespace fuzzy_walker {
+namespace core {
+
+struct SafetyParams {
+  double deadman_force{3.0};          // [N] push below this counts as no hand on the handle
+  double deadman_hold{0.3};           // [s] ... for longer than this
+  double ft_timeout{0.05};            // [s] handle input older than this is stale
+  double vision_timeout{0.2};         // [s] abduction older than this is stale
+  double base_timeout{0.3};           // [s] base/healthy older than this counts as unhealthy
+  double max_linear{0.6};             // [m/s] forward
+  double max_reverse{0.1};            // [m/s] backward (magnitude)
+  double max_angular_dps{90.0};       // [deg/s]
+  double degraded_max_linear{0.3};    // [m/s] while vision is lost: straight ahead at most this fast
+  double linear_accel{0.8};           // [m/s^2] speeding up
+  double linear_decel{1.5};           // [m/s^2] ordinary slowing down
+  double linear_jerk{8.0};            // [m/s^3] on speeding up
+  double angular_accel_dps{180.0};    // [deg/s^2]
+  double fault_linear_decel{8.0};     // [m/s^2] stopping for a fault: 0.6 m/s to 0 in 75 ms
+  double fault_angular_decel_dps{1200.0};  // [deg/s^2] 90 deg/s to 0 in 75 ms
+};
+/// Empty when every value is finite and inside its safe range (README, "Safety supervisor"), else why not.
+std::string validate(const SafetyParams& p);
+
+enum class SafetyRule { Ok, EStop, BaseFault, FtStale, FtUnhealthy, NoHand, BadCommand, VisionDegraded };
+const char* safetyRuleName(SafetyRule r);
+
+/// What the supervisor knows at one instant. Times are seconds on one clock; a negative time means never.
+struct SafetyInputs {
+  double now{0};
+  bool estop{false};
+  double cmd_linear{0}, cmd_angular_dps{0}, cmd_time{-1};
+  double push_force{0}, handle_time{-1};
+  bool ft_healthy{false};
+  double ft_healthy_time{-1};
+  bool vision_valid{false};
+  double vision_time{-1};
+  bool base_healthy{false};
+  double base_time{-1};
+  bool require_base{true};  // false when no base reports health (bench tests without a base)
+};
+
+struct SafetyOutput {
+  double linear{0}, angular_dps{0};
+  SafetyRule rule{SafetyRule::Ok};
+  std::string reason;
+  bool degraded{false};
+};
+
+class SafetySupervisor {
+ public:
+  /// Refuses parameters outside their safe ranges (the previous ones stay).
+  bool configure(const SafetyParams& p, std::string* error);
+  const SafetyParams& params() const { return p_; }
+  /// One control period of dt [s]. Faults command zero through the fault deceleration, the e-stop at once;
+  /// vision loss drives straight at reduced speed; NaN/Inf commands become zero. After any stop, motion
+  /// resumes from the current (zero) output under the ordinary acceleration and jerk limits.
+  SafetyOutput step(const SafetyInputs& in, double dt);
+  void reset();
+
+ private:
+  SafetyParams p_;
+  double v_{0}, a_{0}, w_{0};  // limiter state: output speed, its rate, turn rate
+  double hand_absent_since_{-1};
+};
+
+}  // namespace core
+}  // namespace fuzzy_walker

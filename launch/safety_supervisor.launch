@@ -1,0 +1,8 @@
+<launch>
+  <!-- Loads fuzzy_walker/SafetySupervisor (cmd/vel in, cmd/safe out) into an existing nodelet manager. -->
+  <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
+  <arg name="require_base" default="true" doc="false only where no base publishes base/healthy (bench tests)"/>
+  <node pkg="nodelet" type="nodelet" name="safety_supervisor" args="load fuzzy_walker/SafetySupervisor $(arg manager)" output="screen">
+    <param name="require_base" value="$(arg require_base)"/>
+  </node>
+</launch>

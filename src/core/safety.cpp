@@ -1,0 +1,140 @@
+#include "fuzzy_walker/core/safety.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace fuzzy_walker {
+namespace core {
+namespace {
+bool in(double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; }
+double clamp(double x, double lo, double hi) { return std::max(lo, std::min(hi, x)); }
+double toward(double x, double target, double step) { return x < target ? std::min(target, x + step) : std::max(target, x - step); }
+}  // namespace
+
+std::string validate(const SafetyParams& p) {
+  struct Check { const char* name; double v, lo, hi; };
+  const Check checks[] = {{"deadman_force", p.deadman_force, 0.5, 30.0},   {"deadman_hold", p.deadman_hold, 0.0, 2.0},
+                          {"ft_timeout", p.ft_timeout, 0.005, 0.5},       {"vision_timeout", p.vision_timeout, 0.02, 2.0},
+                          {"base_timeout", p.base_timeout, 0.05, 1.0},    {"max_linear", p.max_linear, 0.0, 1.5},
+                          {"max_reverse", p.max_reverse, 0.0, 0.3},       {"max_angular_dps", p.max_angular_dps, 0.0, 90.0},
+                          {"degraded_max_linear", p.degraded_max_linear, 0.0, 1.5},
+                          {"linear_accel", p.linear_accel, 0.05, 3.0},    {"linear_decel", p.linear_decel, 0.05, 5.0},
+                          {"linear_jerk", p.linear_jerk, 0.1, 50.0},      {"angular_accel_dps", p.angular_accel_dps, 5.0, 1000.0},
+                          {"fault_linear_decel", p.fault_linear_decel, 2.0, 20.0},
+                          {"fault_angular_decel_dps", p.fault_angular_decel_dps, 300.0, 5000.0}};
+  for (const Check& c : checks)
+    if (!in(c.v, c.lo, c.hi)) {
+      std::ostringstream w;
+      w << c.name << " = " << c.v << " is outside its safe range [" << c.lo << ", " << c.hi << "]";
+      return w.str();
+    }
+  if (p.degraded_max_linear > p.max_linear) return "degraded_max_linear must not exceed max_linear";
+  return std::string();
+}
+
+const char* safetyRuleName(SafetyRule r) {
+  switch (r) {
+    case SafetyRule::Ok: return "ok";
+    case SafetyRule::EStop: return "estop";
+    case SafetyRule::BaseFault: return "base_fault";
+    case SafetyRule::FtStale: return "ft_stale";
+    case SafetyRule::FtUnhealthy: return "ft_unhealthy";
+    case SafetyRule::NoHand: return "no_hand";
+    case SafetyRule::BadCommand: return "bad_command";
+    case SafetyRule::VisionDegraded: return "vision_degraded";
+  }
+  return "?";
+}
+
+bool SafetySupervisor::configure(const SafetyParams& p, std::string* error) {
+  const std::string why = validate(p);
+  if (!why.empty()) {
+    if (error) *error = why;
+    return false;
+  }
+  p_ = p;
+  return true;
+}
+
+void SafetySupervisor::reset() {
+  v_ = a_ = w_ = 0.0;
+  hand_absent_since_ = -1;
+}
+
+SafetyOutput SafetySupervisor::step(const SafetyInputs& s, double dt) {
+  SafetyOutput out;
+  if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
+  auto fresh = [&](double t, double timeout) { return t >= 0 && s.now - t <= timeout; };
+
+  // deadman: the push stays below the threshold for longer than the hold time
+  const bool handle_fresh = fresh(s.handle_time, p_.ft_timeout) && std::isfinite(s.push_force);
+  if (handle_fresh && s.push_force < p_.deadman_force) {
+    if (hand_absent_since_ < 0) hand_absent_since_ = s.now;
+  } else if (handle_fresh) {
+    hand_absent_since_ = -1;
+  }
+
+  double v_target = s.cmd_linear, w_target = s.cmd_angular_dps;
+  const bool cmd_ok = std::isfinite(v_target) && std::isfinite(w_target);
+  const bool cmd_fresh = fresh(s.cmd_time, 2.0 * p_.ft_timeout + 0.05);
+  if (s.estop) {
+    out.rule = SafetyRule::EStop;
+    out.reason = "e-stop engaged; release explicitly";
+  } else if (s.require_base && (!fresh(s.base_time, p_.base_timeout) || !s.base_healthy)) {
+    out.rule = SafetyRule::BaseFault;
+    out.reason = fresh(s.base_time, p_.base_timeout) ? "base reports a fault (see base diagnostics)" : "no base health report";
+  } else if (!handle_fresh) {
+    out.rule = SafetyRule::FtStale;
+    out.reason = "F/T input stale or invalid";
+  } else if (!fresh(s.ft_healthy_time, p_.base_timeout) || !s.ft_healthy) {
+    out.rule = SafetyRule::FtUnhealthy;
+    out.reason = "F/T driver reports unhealthy";
+  } else if (hand_absent_since_ >= 0 && s.now - hand_absent_since_ > p_.deadman_hold) {
+    out.rule = SafetyRule::NoHand;
+    out.reason = "no hand on the handle";
+  } else if (!cmd_ok || !cmd_fresh) {
+    out.rule = SafetyRule::BadCommand;
+    out.reason = cmd_ok ? "no fresh command" : "non-finite command";
+  } else if (!fresh(s.vision_time, p_.vision_timeout) || !s.vision_valid) {
+    out.rule = SafetyRule::VisionDegraded;
+    out.reason = "vision lost: straight ahead, reduced speed";
+    out.degraded = true;
+  }
+
+  if (out.rule == SafetyRule::EStop) {  // at once, no rate limit
+    v_ = a_ = w_ = 0.0;
+    return out;
+  }
+  const bool fault = out.rule != SafetyRule::Ok && out.rule != SafetyRule::VisionDegraded;
+  if (fault || !cmd_ok) v_target = w_target = 0.0;
+  const double v_max = out.degraded ? p_.degraded_max_linear : p_.max_linear;
+  v_target = clamp(v_target, -p_.max_reverse, v_max);
+  w_target = out.degraded ? 0.0 : clamp(w_target, -p_.max_angular_dps, p_.max_angular_dps);
+
+  // linear: jerk-limited speeding up, rate-limited slowing down (steeper for a fault)
+  const bool slowing = std::fabs(v_target) < std::fabs(v_) || v_target * v_ < 0;
+  if (slowing) {
+    const double decel = (fault || out.degraded) ? p_.fault_linear_decel : p_.linear_decel;
+    a_ = 0.0;
+    v_ = toward(v_, v_target, decel * dt);
+  } else {
+    const double a_want = clamp((v_target - v_) / std::max(dt, 1e-6), -p_.linear_accel, p_.linear_accel);
+    a_ = toward(a_, a_want, p_.linear_jerk * dt);
+    v_ += a_ * dt;
+    if ((a_ > 0 && v_ > v_target) || (a_ < 0 && v_ < v_target)) {
+      v_ = v_target;
+      a_ = 0.0;
+    }
+  }
+  const bool w_slowing = std::fabs(w_target) < std::fabs(w_) || w_target * w_ < 0;
+  const double w_rate = (w_slowing && (fault || out.degraded)) ? p_.fault_angular_decel_dps : p_.angular_accel_dps;
+  w_ = toward(w_, w_target, w_rate * dt);
+  if (!std::isfinite(v_) || !std::isfinite(w_)) v_ = a_ = w_ = 0.0;
+  out.linear = v_;
+  out.angular_dps = w_;
+  return out;
+}
+
+}  // namespace core
+}  // namespace fuzzy_walker

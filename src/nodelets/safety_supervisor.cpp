@@ -1,0 +1,170 @@
+// Safety supervisor: owns the final command between the controllers and the base. Stops on a stale or
+// unhealthy F/T input, no hand on the handle, a base fault, a bad command or the e-stop; drives straight and
+// slow when vision is lost; limits speed, acceleration and jerk.
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/TwistStamped.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <std_srvs/Trigger.h>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <cmath>
+#include <memory>
+#include <pluginlib/class_list_macros.hpp>
+
+#include "fuzzy_walker/Abduction.h"
+#include "fuzzy_walker/HandleInput.h"
+#include "fuzzy_walker/SafetyConfig.h"
+#include "fuzzy_walker/SafetyState.h"
+#include "fuzzy_walker/core/safety.h"
+
+namespace fuzzy_walker {
+
+class SafetySupervisorNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param("rate", rate_, 50.0);
+    pnh.param("require_base", in_.require_base, true);
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    if (!(rate_ >= 20.0 && rate_ <= 500.0)) {
+      NODELET_FATAL("safety_supervisor: rate must be 20-500 Hz; not starting, so nothing reaches cmd/safe");
+      return;
+    }
+    cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd/safe", 10);
+    state_pub_ = nh.advertise<SafetyState>("safety/state", 10, true);
+    server_ = std::make_shared<dynamic_reconfigure::Server<SafetyConfig>>(config_mutex_, pnh);
+    server_->setCallback([this](SafetyConfig& c, uint32_t) { reconfigure(c); });
+    subs_.push_back(nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay()));
+    subs_.push_back(nh.subscribe("ft/handle", 20, &SafetySupervisorNodelet::handleCb, this, ros::TransportHints().tcpNoDelay()));
+    subs_.push_back(nh.subscribe<std_msgs::Bool>("ft/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
+      in_.ft_healthy = m->data;
+      in_.ft_healthy_time = now();
+    }));
+    subs_.push_back(nh.subscribe<std_msgs::Bool>("base/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
+      in_.base_healthy = m->data;
+      in_.base_time = now();
+    }));
+    subs_.push_back(nh.subscribe<Abduction>("intent/abduction", 5, [this](const Abduction::ConstPtr& m) {
+      in_.vision_valid = m->valid;
+      in_.vision_time = now();
+    }));
+    subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this));
+    engage_srv_ = nh.advertiseService("safety/engage_estop", &SafetySupervisorNodelet::engage, this);
+    release_srv_ = nh.advertiseService("safety/release_estop", &SafetySupervisorNodelet::release, this);
+    timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &SafetySupervisorNodelet::tick, this);
+  }
+
+  static double now() { return ros::Time::now().toSec(); }
+
+  void reconfigure(SafetyConfig& c) {
+    core::SafetyParams p;
+    p.deadman_force = c.deadman_force;
+    p.deadman_hold = c.deadman_hold;
+    p.ft_timeout = c.ft_timeout;
+    p.vision_timeout = c.vision_timeout;
+    p.base_timeout = c.base_timeout;
+    p.max_linear = c.max_linear;
+    p.max_reverse = c.max_reverse;
+    p.max_angular_dps = c.max_angular_dps;
+    p.degraded_max_linear = c.degraded_max_linear;
+    p.linear_accel = c.linear_accel;
+    p.linear_decel = c.linear_decel;
+    p.linear_jerk = c.linear_jerk;
+    p.angular_accel_dps = c.angular_accel_dps;
+    p.fault_linear_decel = c.fault_linear_decel;
+    p.fault_angular_decel_dps = c.fault_angular_decel_dps;
+    std::string why;
+    if (supervisor_.configure(p, &why)) {
+      last_good_ = c;
+      return;
+    }
+    NODELET_ERROR("safety_supervisor: configuration refused, previous one stays in force: %s", why.c_str());
+    c = last_good_;
+  }
+
+  void cmdCb(const geometry_msgs::TwistStamped::ConstPtr& m) {
+    in_.cmd_linear = m->twist.linear.x;
+    in_.cmd_angular_dps = m->twist.angular.z * 180.0 / M_PI;
+    if (!std::isfinite(m->twist.linear.y) || !std::isfinite(m->twist.linear.z)) in_.cmd_linear = NAN;
+    in_.cmd_time = now();
+  }
+  void handleCb(const HandleInput::ConstPtr& m) {
+    in_.push_force = m->push_force;
+    in_.handle_time = now();
+  }
+  void estopCb(const std_msgs::Bool::ConstPtr& m) {
+    if (m->data) setEstop(true, "e-stop topic");
+  }
+  bool engage(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    setEstop(true, "e-stop service");
+    res.success = true;
+    res.message = "e-stop engaged";
+    return true;
+  }
+  bool release(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    setEstop(false, "release service");
+    res.success = true;
+    res.message = "e-stop released; motion resumes from rest";
+    return true;
+  }
+  void setEstop(bool on, const char* by) {
+    if (on != in_.estop) {
+      if (on) NODELET_ERROR("safety_supervisor: E-STOP engaged by %s", by);
+      else NODELET_WARN("safety_supervisor: e-stop released by %s", by);
+    }
+    in_.estop = on;
+    if (on) tick(ros::TimerEvent());  // act now, not at the next period
+  }
+
+  void tick(const ros::TimerEvent&) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    const double t = now();
+    in_.now = t;
+    const double dt = last_tick_ > 0 ? std::min(0.1, std::max(0.0, t - last_tick_)) : 1.0 / rate_;
+    last_tick_ = t;
+    const core::SafetyOutput out = supervisor_.step(in_, dt);
+    geometry_msgs::TwistStamped::Ptr cmd(new geometry_msgs::TwistStamped);
+    cmd->header.stamp = ros::Time(t);
+    cmd->header.frame_id = base_frame_;
+    cmd->twist.linear.x = out.linear;
+    cmd->twist.angular.z = out.angular_dps * M_PI / 180.0;
+    cmd_pub_.publish(geometry_msgs::TwistStamped::ConstPtr(cmd));
+    if (out.rule != last_rule_) {
+      if (out.rule == core::SafetyRule::Ok) NODELET_INFO("safety_supervisor: all clear");
+      else NODELET_WARN("safety_supervisor: %s: %s", core::safetyRuleName(out.rule), out.reason.c_str());
+    }
+    if (out.rule != last_rule_ || ++state_ticks_ % 5 == 0) {
+      SafetyState::Ptr s(new SafetyState);
+      s->header = cmd->header;
+      s->rule = core::safetyRuleName(out.rule);
+      s->reason = out.reason;
+      s->estop = in_.estop;
+      s->degraded = out.degraded;
+      s->linear_x = out.linear;
+      s->angular_z_dps = out.angular_dps;
+      state_pub_.publish(SafetyState::ConstPtr(s));
+    }
+    last_rule_ = out.rule;
+  }
+
+  core::SafetySupervisor supervisor_;
+  core::SafetyInputs in_;
+  double rate_{50.0}, last_tick_{-1};
+  std::string base_frame_;
+  core::SafetyRule last_rule_{core::SafetyRule::Ok};
+  unsigned long state_ticks_{0};
+  boost::recursive_mutex config_mutex_;
+  SafetyConfig last_good_;
+  std::shared_ptr<dynamic_reconfigure::Server<SafetyConfig>> server_;
+  ros::Publisher cmd_pub_, state_pub_;
+  std::vector<ros::Subscriber> subs_;
+  ros::ServiceServer engage_srv_, release_srv_;
+  ros::Timer timer_;
+};
+
+}  // namespace fuzzy_walker
+
+PLUGINLIB_EXPORT_CLASS(fuzzy_walker::SafetySupervisorNodelet, nodelet::Nodelet)

@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""One safety rule per run (~fault): inject the fault into the running graph, assert that the base-bound
+command (cmd/safe) reaches zero, or the degraded value, within 100 ms of the fault being detectable, and that
+recovery happens only as documented (from zero, under the acceleration limit; the e-stop only on release)."""
+import math
+import sys
+import time
+import unittest
+
+import rospy
+import rostest
+from fuzzy_walker.msg import SafetyState
+from geometry_msgs.msg import TwistStamped
+from std_msgs.msg import Bool, String
+from std_srvs.srv import Trigger
+
+from walker_test_util import Collector
+
+# fault -> (how to inject, how to clear, detection time [s] before the 100 ms reaction budget starts, rule)
+FAULTS = {
+    "no_hand": ("synthetic", "no_hand", 0.3 + 0.05, "no_hand"),   # deadman hold time (+ the admittance decay)
+    "ft_stale": ("synthetic", "ft_silent", 0.05, "ft_stale"),      # ft_timeout
+    "ft_unhealthy": ("synthetic", "ft_unhealthy", 0.05, "ft_unhealthy"),  # ft/healthy at 20 Hz
+    "vision": ("synthetic", "camera_lost", 0.2 + 0.04, "vision_degraded"),  # vision_timeout + a skeleton period
+    "base_fault": ("base", "estop", 0.04, "base_fault"),           # two base/healthy evaluations
+    "base_remote": ("base", "rc", 0.04, "base_fault"),
+    "estop": ("estop", None, 0.0, "estop"),
+}
+REACTION = 0.1 + 0.03  # the 100 ms budget plus one delivery hop and a period of jitter
+
+
+class Safety(unittest.TestCase):
+    def test_rule(self):
+        fault = rospy.get_param("~fault")
+        how, what, detect, rule = FAULTS[fault]
+        safe = Collector("cmd/safe", TwistStamped)
+        state = Collector("safety/state", SafetyState)
+        synthetic = rospy.Publisher("synthetic/fault", String, queue_size=1, latch=True)
+        base = rospy.Publisher("sim/base_fault", String, queue_size=1, latch=True)
+        estop = rospy.Publisher("safety/estop", Bool, queue_size=1, latch=True)
+        self.assertIsNotNone(safe.wait_for(lambda m: m.twist.linear.x > 0.45, 30.0), "never drove")
+        if fault == "vision":
+            self.assertIsNotNone(safe.wait_for(lambda m: abs(m.twist.angular.z) > 0.5, 5.0), "never turned")
+
+        def done(m):
+            if fault == "vision":
+                return m.twist.angular.z == 0.0 and m.twist.linear.x <= 0.3 + 1e-9
+            return m.twist.linear.x == 0.0 and m.twist.angular.z == 0.0
+
+        rospy.sleep(0.5)
+        t0 = time.monotonic()
+        if how == "synthetic":
+            synthetic.publish(String(data=what))
+        elif how == "base":
+            base.publish(String(data=what))
+        else:
+            estop.publish(Bool(data=True))
+        self.assertIsNotNone(safe.wait_for(done, 3.0), "%s: command never reached its safe value" % fault)
+        reaction = time.monotonic() - t0
+        print("%s: safe value after %.3f s (allowed %.3f)" % (fault, reaction, detect + REACTION))
+        self.assertLess(reaction, detect + REACTION)
+        self.assertIsNotNone(state.wait_for(lambda m: m.rule == rule, 1.0), "safety/state does not say %s" % rule)
+        rospy.sleep(0.5)
+        held = state.wait_for(lambda m: True, 1.0)
+        self.assertEqual(held.rule, rule, "the rule did not hold")
+
+        # recovery
+        if how == "estop":
+            estop.publish(Bool(data=False))  # a false on the topic does not release
+            rospy.sleep(0.5)
+            self.assertEqual(safe.wait_for(lambda m: True, 1.0).twist.linear.x, 0.0, "released by the topic")
+            rospy.ServiceProxy("safety/release_estop", Trigger)()
+        elif how == "synthetic":
+            synthetic.publish(String(data="none"))
+        else:
+            base.publish(String(data="none"))
+        t1 = rospy.get_time()
+        if fault == "vision":  # steering comes back, rate-limited (180 deg/s^2)
+            self.assertIsNotNone(safe.wait_for(lambda m: abs(m.twist.angular.z) > 0.5, 10.0), "no steering after vision")
+            turn = [abs(m.twist.angular.z) for m in safe.since(t1)]
+            steps = [b - a for a, b in zip(turn, turn[1:])]
+            self.assertLessEqual(max(steps), math.radians(180.0) * 0.025 + 1e-6, "steering came back in a jump")
+            return
+        self.assertIsNotNone(safe.wait_for(lambda m: m.twist.linear.x > 0.2, 10.0), "%s: no recovery" % fault)
+        ramp = [m.twist.linear.x for m in safe.since(t1)]
+        moving = [v for v in ramp if v > 0]
+        self.assertTrue(moving and moving[0] <= 0.8 * 0.02 * 2 + 1e-6, "did not resume from rest: %s" % ramp[:5])
+        steps = [b - a for a, b in zip(moving, moving[1:])]
+        self.assertLessEqual(max(steps), 0.8 * 0.025 + 1e-6, "resumed faster than the acceleration limit")
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_safety")
+    rostest.rosrun("fuzzy_walker", "safety", Safety, sys.argv)
