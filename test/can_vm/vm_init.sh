@@ -2,6 +2,7 @@
 # /init of the CAN test VM (busybox): vcan0, candump as the independent observer, the driver probe, and
 # cansend playing the base: CAN mode, then a fall back to standby, then CAN mode again.
 export PATH=/bin:/sbin:/usr/bin
+export LD_LIBRARY_PATH=/usr/local/lib
 mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t tmpfs tmp /tmp

@@ -38,7 +38,10 @@ def _build_initramfs(root):
     for tool in (shutil.which("candump"), shutil.which("cansend"), PROBE):
         shutil.copy(tool, root / "bin" / os.path.basename(tool))
         for lib in _libs(tool):
-            dest = root / lib.lstrip("/")
+            # system libraries keep their path; the project's own (under the workspace, which may be in /tmp
+            # where the VM mounts a tmpfs) go to /usr/local/lib, which vm_init.sh puts on LD_LIBRARY_PATH
+            system = lib.startswith(("/lib", "/usr/lib"))
+            dest = root / lib.lstrip("/") if system else root / "usr/local/lib" / os.path.basename(lib)
             dest.parent.mkdir(parents=True, exist_ok=True)
             shutil.copy(lib, dest)
     for m in ("can", "can-raw", "can-dev", "vcan"):

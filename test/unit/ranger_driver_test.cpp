@@ -4,19 +4,12 @@
 #include <vector>
 
 #include "fuzzy_walker/io/ranger_driver.h"
+#include "can_frame_helpers.h"
 
 using namespace fuzzy_walker;
 using namespace fuzzy_walker::core;
 
 namespace {
-CanFrame frame(uint32_t id, std::initializer_list<uint8_t> bytes) {
-  CanFrame f;
-  f.id = id;
-  f.dlc = static_cast<uint8_t>(bytes.size());
-  int i = 0;
-  for (uint8_t b : bytes) f.data[i++] = b;
-  return f;
-}
 
 struct Rig {
   std::shared_ptr<io::InProcessWire> wire{std::make_shared<io::InProcessWire>()};

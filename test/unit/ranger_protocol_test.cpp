@@ -3,18 +3,11 @@
 #include <cmath>
 
 #include "fuzzy_walker/core/ranger_protocol.h"
+#include "can_frame_helpers.h"
 
 using namespace fuzzy_walker::core;
 
 namespace {
-CanFrame frame(uint32_t id, std::initializer_list<uint8_t> bytes) {
-  CanFrame f;
-  f.id = id;
-  f.dlc = static_cast<uint8_t>(bytes.size());
-  int i = 0;
-  for (uint8_t b : bytes) f.data[i++] = b;
-  return f;
-}
 std::array<uint8_t, 8> bytes(std::initializer_list<uint8_t> b) {
   std::array<uint8_t, 8> a{};
   int i = 0;
