@@ -7,6 +7,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <pluginlib/class_list_macros.hpp>
@@ -190,14 +191,26 @@ class WalkerVizNodelet : public nodelet::Nodelet {
     text.pose.position.x = 0.45;  // ahead of the walker, clear of the user's skeleton
     text.pose.position.z = 0.6;
     text.color = color(1, 1, 1);
-    char buf[256];
+    char buf[384];
     if (state_) {
+      // the three strongest rules, as "angle x torque -> term strength"
+      static const char* kAngle[3] = {"Low", "Middle", "High"};
+      static const char* kTorque[3] = {"Neg", "Neu", "Pos"};
+      int order[9] = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+      std::sort(order, order + 9, [this](int a, int b) { return state_->rule_activation[a] > state_->rule_activation[b]; });
+      std::string rules;
+      for (int i = 0; i < 3 && state_->controller == "fuzzy"; ++i) {
+        char r[48];
+        std::snprintf(r, sizeof(r), "%s%s x %s %.2f", i ? ", " : "\nrules: ", kAngle[order[i] / 3], kTorque[order[i] % 3],
+                      state_->rule_activation[order[i]]);
+        rules += r;
+      }
       int best = 2;
       for (int k = 0; k < 5; ++k)
         if (state_->steer_strength[k] > state_->steer_strength[best]) best = k;
-      std::snprintf(buf, sizeof(buf), "%s: v %.2f m/s  w %.1f deg/s\ntorque %.2f N m  angle %.1f deg\nstrongest %s (%.2f)%s%s",
+      std::snprintf(buf, sizeof(buf), "%s: v %.2f m/s  w %.1f deg/s\ntorque %.2f N m  angle %.1f deg\nstrongest %s (%.2f)%s%s%s",
                     state_->controller.c_str(), v, w * 180.0 / M_PI, state_->yaw_torque, state_->angle_deg,
-                    kSteerNames[best], state_->steer_strength[best], state_->note.empty() ? "" : "\n",
+                    kSteerNames[best], state_->steer_strength[best], rules.c_str(), state_->note.empty() ? "" : "\n",
                     state_->note.c_str());
     } else {
       std::snprintf(buf, sizeof(buf), "v %.2f m/s  w %.1f deg/s", v, w * 180.0 / M_PI);
