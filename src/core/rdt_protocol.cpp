@@ -92,6 +92,13 @@ SequenceTracker::Kind SequenceTracker::update(uint32_t seq, uint32_t* lost) {
     return Kind::First;
   }
   const int32_t d = static_cast<int32_t>(seq - last_);  // modular: survives the uint32 wrap
+  // Every stream counts from 1: a 1 that is not the next number is a new stream (the driver restarted it, or
+  // the sensor was power-cycled), not a record from the past; treating it as late would drop the whole stream.
+  if (seq == 1 && d != 1) {
+    ++restarts_;
+    last_ = seq;
+    return Kind::First;
+  }
   if (d == 1) {
     last_ = seq;
     return Kind::InOrder;

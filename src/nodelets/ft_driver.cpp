@@ -262,6 +262,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
     d.add("lost", tracker_.lost());
     d.add("duplicates", tracker_.duplicates());
     d.add("out_of_order", tracker_.late());
+    d.add("stream_restarts", tracker_.restarts());
     d.add("malformed_packets", malformed_.load());
     d.addf("status_word", "0x%08x", status);
     std::string bits;

@@ -1,7 +1,7 @@
 // A simulated ATI Axia80 on loopback: answers RDT requests on UDP (start real-time / buffered, stop, software
 // bias), serves netftcalapi.xml over HTTP, and streams a wrench that is constant, played from a CSV file, or
 // pushed on sim/ft_wrench. Faults are injected on sim/ft_fault: silence, loss:P, reorder, duplicate,
-// status:0xHEX, truncated, oversized, garbage, none.
+// status:0xHEX, truncated, oversized, garbage, restart (the stream counts from 1 again), none.
 #include <geometry_msgs/Wrench.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
@@ -133,10 +133,21 @@ class SimFtSensor {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         fault = fault_;
+        if (fault_ == "restart") {  // as after a power cycle: the stream counts from 1 again
+          rdt_seq = 0;
+          fault_.clear();
+        }
+      }
+      double loss = 0.0;
+      uint32_t status = 0;
+      try {
+        if (fault.rfind("status:", 0) == 0) status = static_cast<uint32_t>(std::stoul(fault.substr(7), nullptr, 16));
+        if (fault.rfind("loss:", 0) == 0) loss = std::stod(fault.substr(5));
+      } catch (const std::exception&) {
+        ROS_WARN_THROTTLE(1.0, "sim_ft_sensor: cannot parse fault '%s'; ignored", fault.c_str());
+        fault.clear();
       }
       std::vector<uint8_t> packet(per_packet * rdt::kRecordSize);
-      uint32_t status = 0;
-      if (fault.rfind("status:", 0) == 0) status = static_cast<uint32_t>(std::stoul(fault.substr(7), nullptr, 16));
       for (int i = 0; i < per_packet; ++i) {
         rdt::Record r;
         r.rdt_sequence = ++rdt_seq;
@@ -151,7 +162,7 @@ class SimFtSensor {
       };
       if (fault == "silence") {
       } else if (fault.rfind("loss:", 0) == 0) {
-        if (u(rng) >= std::stod(fault.substr(5))) send(packet);
+        if (u(rng) >= loss) send(packet);
       } else if (fault == "duplicate") {
         send(packet);
         send(packet);

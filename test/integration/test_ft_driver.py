@@ -79,6 +79,16 @@ class FtDriver(unittest.TestCase):
         self.inject("none")
         self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 3.0))
 
+        # the stream restarts from sequence 1 (power cycle): the driver must follow it, not drop it as late
+        self.inject("restart")
+        rospy.sleep(0.3)
+        got = settle(self.raw, 0.5)
+        self.assertGreater(len(got), 400, "after a stream restart only %d records in 0.5 s" % len(got))
+        deadline = time.monotonic() + 3.0
+        while int(self.counters()["stream_restarts"]) < 1 and time.monotonic() < deadline:
+            rospy.sleep(0.3)
+        self.assertGreaterEqual(int(self.counters()["stream_restarts"]), 1)
+
         before = self.counters()
         for fault in ("loss:0.2", "duplicate", "reorder"):
             self.inject(fault)

@@ -85,6 +85,11 @@ TEST(Rdt, SequenceTracking) {
   EXPECT_EQ(t.lost(), 2u);
   EXPECT_EQ(t.duplicates(), 1u);
   EXPECT_EQ(t.late(), 1u);
+  // the stream restarts (driver re-sent start after a silence, or the sensor rebooted): a new First, not late
+  EXPECT_EQ(t.update(1), SequenceTracker::Kind::First);
+  EXPECT_EQ(t.update(2), SequenceTracker::Kind::InOrder);
+  EXPECT_EQ(t.restarts(), 1u);
+  EXPECT_EQ(t.late(), 1u);
   SequenceTracker w;
   w.update(0xFFFFFFFFu);
   EXPECT_EQ(w.update(0u), SequenceTracker::Kind::InOrder);  // wrap-around

@@ -52,7 +52,8 @@ std::vector<std::string> statusBitNames(uint32_t status);
 /// True when a bit that means the data cannot be trusted is set (everything but busy and the latched monitor flag).
 bool statusIsError(uint32_t status);
 
-/// Classifies rdt_sequence numbers as they arrive (uint32 wrap-around handled).
+/// Classifies rdt_sequence numbers as they arrive (uint32 wrap-around handled). A 1 out of turn starts a new
+/// stream (First), since the sensor numbers every stream from 1.
 class SequenceTracker {
  public:
   enum class Kind { First, InOrder, Gap, Duplicate, Late };
@@ -62,12 +63,13 @@ class SequenceTracker {
   unsigned long lost() const { return lost_; }
   unsigned long duplicates() const { return duplicates_; }
   unsigned long late() const { return late_; }
+  unsigned long restarts() const { return restarts_; }
   uint32_t last() const { return last_; }
 
  private:
   bool have_{false};
   uint32_t last_{0};
-  unsigned long lost_{0}, duplicates_{0}, late_{0};
+  unsigned long lost_{0}, duplicates_{0}, late_{0}, restarts_{0};
 };
 
 }  // namespace rdt
