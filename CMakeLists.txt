@@ -18,7 +18,7 @@ find_package(catkin REQUIRED COMPONENTS ${FW_CATKIN_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 
 add_message_files(FILES Keypoint3D.msg Skeleton.msg Keypoint2D.msg Keypoints2D.msg Abduction.msg HandleInput.msg
-  ControllerState.msg SafetyState.msg)
+  ControllerState.msg SafetyState.msg SimUser.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # must precede catkin_package()
 generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg cfg/Safety.cfg)
@@ -136,7 +136,8 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml zed_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch cfg config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/synthetic_inputs DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/synthetic_inputs scripts/trial scripts/calibrate DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY scripts/walker_sim DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION} PATTERN "__pycache__" EXCLUDE)
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)

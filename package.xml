@@ -40,13 +40,18 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>rosbash</exec_depend>
+  <!-- the simulated trials, their analysis and the calibrate tool -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 
   <!-- tests and benchmarks -->
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
-  <test_depend>python3-numpy</test_depend>
-  <test_depend>python3-scipy</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-networkx</test_depend>
   <!-- Oracles and benchmark tools without a rosdep key: scikit-fuzzy (PyPI, into a venv),

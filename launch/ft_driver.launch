@@ -2,6 +2,7 @@
   <!-- Loads fuzzy_walker/FtDriver (ATI Axia80 / Net F/T over RDT) into an existing nodelet manager. -->
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="address" default="192.168.1.1" doc="sensor IP"/>
+  <arg name="port" default="49152" doc="RDT UDP port of the sensor"/>
   <arg name="calibration_url" default="http://$(arg address)/netftcalapi.xml"/>
   <arg name="mode" default="realtime" doc="realtime (0x0002) or buffered (0x0003)"/>
   <arg name="tare_mode" default="software" doc="software (0x0042 to the sensor) or host"/>
@@ -9,6 +10,7 @@
   <arg name="decimation" default="1"/>
   <node pkg="nodelet" type="nodelet" name="ft_driver" args="load fuzzy_walker/FtDriver $(arg manager)" output="screen">
     <param name="address" value="$(arg address)"/>
+    <param name="port" value="$(arg port)"/>
     <param name="calibration_url" value="$(arg calibration_url)"/>
     <param name="mode" value="$(arg mode)"/>
     <param name="tare_mode" value="$(arg tare_mode)"/>

@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# The main job (until the simulated trials land): the core's decision demo, then the whole nodelet graph on the
-# bundled synthetic inputs for left / straight / right intent under the fuzzy and the admittance law.
+# The main job: the paper's two experiments on a simulated walker through the real stack (scripts/trial):
+# five virtual one-handed users, the three courses, Experiment 1 (conventional controller, rosbags), the
+# analysis and thresholds, Experiment 2 (fuzzy controller), and the report with Tables I-III.
+# Extra arguments go to the trial runner, e.g. --full (five repetitions per task) or --rviz.
+# Output: a new timestamped folder under ${FW_TRIALS_DIR:-<workspace>/trials}.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 "$here/scripts/build.sh" all >/dev/null
-"$ws/devel/lib/fuzzy_walker/decision_demo" "${FW_USER:-5}"
-echo
-echo "nodelet graph (walker.launch, synthetic inputs, user ${FW_USER:-5}, 16 N push):"
-"$here/scripts/graph_demo.sh"
+set +u
+source "$ws/devel/setup.bash"
+set -u
+export ROS_HOME="${ROS_HOME:-$ws/ros_home}"
+exec rosrun fuzzy_walker trial --out-root "${FW_TRIALS_DIR:-$ws/trials}" "$@"

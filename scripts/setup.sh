@@ -15,10 +15,10 @@ packages=(
   libcv-bridge-dev libopencv-dev libdiagnostic-updater-dev libmessage-filters-dev
   ros-std-srvs ros-nav-msgs ros-sensor-msgs ros-geometry-msgs ros-visualization-msgs ros-diagnostic-msgs
   python3-diagnostic-msgs python3-nav-msgs python3-sensor-msgs python3-std-srvs python3-visualization-msgs
-  librosbag-dev python3-rosbag rviz librviz-dev libcurl4-openssl-dev libtinyxml2-dev
+  librosbag-dev python3-rosbag rosbash rviz librviz-dev libcurl4-openssl-dev libtinyxml2-dev
   # tests, oracles, benchmarks
   googletest libgtest-dev librostest-dev python3-rostest python3-pytest python3-numpy python3-scipy
-  python3-networkx python3-matplotlib python3-venv python3-pip fuzzylite libfuzzylite-dev libbenchmark-dev
+  python3-networkx python3-matplotlib python3-yaml python3-rosgraph-msgs python3-venv python3-pip fuzzylite libfuzzylite-dev libbenchmark-dev
   # CAN test VM, rviz screenshots, fuzzing and lint
   can-utils qemu-system-x86 busybox-static kmod xvfb imagemagick clang libclang-rt-14-dev clang-format clang-tidy
 )

@@ -192,7 +192,9 @@ class FtDriverNodelet : public nodelet::Nodelet {
       while (static_cast<int>(recent_.size()) > tare_samples_) recent_.pop_front();
       for (int i = 0; i < 6; ++i) v[i] -= bias_[i];
     }
-    const ros::Time stamp = stampFor(r.ft_sequence, received);
+    // Under a simulated clock the sensor's sample clock (wall time) and ROS time run at different rates, so the
+    // record is stamped with the ROS time of its arrival instead.
+    const ros::Time stamp = ros::Time::isSimTime() ? ros::Time::now() : stampFor(r.ft_sequence, received);
     if (rdt::statusIsError(r.status) || ++decimation_count_ % decimation_ != 0) return;  // never publish suspect data
     geometry_msgs::WrenchStamped::Ptr m(new geometry_msgs::WrenchStamped);
     m->header.stamp = stamp;
@@ -231,7 +233,11 @@ class FtDriverNodelet : public nodelet::Nodelet {
   void healthTick(const ros::WallTimerEvent&) {
     const double silence = wallNow() - last_record_.load();
     const bool healthy = calibrated_ && silence <= timeout_ && !rdt::statusIsError(status_.load());
-    if (healthy != last_healthy_ || ++health_ticks_ % 20 == 0 || !have_healthy_) {
+    // The heartbeat period is in ROS time, the clock the safety supervisor judges freshness by: under a
+    // simulated clock running faster than the wall, a wall-time heartbeat would look stale.
+    const double t = ros::Time::now().toSec();
+    if (healthy != last_healthy_ || !have_healthy_ || t - last_heartbeat_ >= 0.1 || t < last_heartbeat_) {
+      last_heartbeat_ = t;
       std_msgs::Bool::Ptr b(new std_msgs::Bool);
       b->data = healthy;
       healthy_pub_.publish(std_msgs::Bool::ConstPtr(b));
@@ -283,10 +289,10 @@ class FtDriverNodelet : public nodelet::Nodelet {
   std::atomic<uint32_t> status_{0};
   std::atomic<double> last_record_{-1e9};
   std::atomic<unsigned long> records_{0}, published_{0}, malformed_{0};
-  unsigned long decimation_count_{0}, health_ticks_{0}, last_records_{0};
+  unsigned long decimation_count_{0}, last_records_{0};
   bool have_clock_{false}, have_healthy_{false}, last_healthy_{false};
   uint32_t ft_base_{0};
-  double offset_{0}, last_diag_{0};
+  double offset_{0}, last_diag_{0}, last_heartbeat_{-1e9};
   std::mutex bias_mutex_;
   std::deque<std::array<double, 6>> recent_;
   std::array<double, 6> bias_{};

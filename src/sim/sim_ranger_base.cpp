@@ -30,7 +30,8 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     bus_->open(nullptr);
     pose_pub_ = nh.advertise<geometry_msgs::Pose2D>("sim/base_pose", 10);
     fault_sub_ = nh.subscribe("sim/base_fault", 5, &SimRangerBaseNodelet::faultCb, this);
-    timer_ = nh.createWallTimer(ros::WallDuration(0.02), &SimRangerBaseNodelet::tick, this);
+    // ROS time, so a trial under use_sim_time runs the base at the simulated clock like every other node
+    timer_ = nh.createTimer(ros::Duration(kPeriod), &SimRangerBaseNodelet::tick, this);
   }
 
   // "standby": a reboot (standby, 0x421 ignored for 0.5 s); "rc": the remote takes over until "none";
@@ -40,7 +41,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     NODELET_INFO("sim_ranger_base: fault \"%s\"", fault_.c_str());
     if (fault_ == "standby") {
       control_mode_ = core::ranger::CONTROL_STANDBY;
-      rebooting_until_ = ros::WallTime::now().toSec() + 0.5;
+      rebooting_until_ = ros::Time::now().toSec() + 0.5;
     } else if (fault_ == "rc") {
       control_mode_ = core::ranger::CONTROL_RC;
     } else if (fault_ == "none" && control_mode_ == core::ranger::CONTROL_RC) {
@@ -48,8 +49,11 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     }
   }
 
-  void tick(const ros::WallTimerEvent&) {
-    const double now = ros::WallTime::now().toSec(), dt = 0.02;
+  void tick(const ros::TimerEvent& e) {
+    const double now = ros::Time::now().toSec();
+    // integrate over the time that really passed: a simulated clock may deliver two periods in one tick
+    double dt = (e.current_real - e.last_real).toSec();
+    if (!(dt > 0.0) || dt > 0.1) dt = kPeriod;
     core::CanFrame f;
     while (bus_->receive(&f, 0) == io::CanRead::Frame) {
       if (f.id == core::ranger::kControlModeCommand && fault_ != "rc" && now >= rebooting_until_) {
@@ -114,7 +118,8 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   std::string fault_;
   ros::Publisher pose_pub_;
   ros::Subscriber fault_sub_;
-  ros::WallTimer timer_;
+  ros::Timer timer_;
+  static constexpr double kPeriod = 0.02;  // [s] the base's 50 Hz feedback period
 };
 
 }  // namespace fuzzy_walker

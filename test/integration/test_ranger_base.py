@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """RangerBase over the in-process CAN wire against the simulated base: it drives, stops on its own command
-timeout, reports health, re-enables CAN mode after the base falls to standby, and never forwards NaN."""
+timeout, reports health, re-enables CAN mode after the base falls to standby, and never forwards NaN; the
+simulated base's path matches the closed-form Double-Ackermann radius."""
 import math
 import sys
 import threading
@@ -9,7 +10,7 @@ import unittest
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import Pose2D, TwistStamped
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, String
 
@@ -73,6 +74,40 @@ class RangerBase(unittest.TestCase):
         self.assertGreaterEqual(int(values["fell_out_of_can_mode"]), 1)
         self.assertGreaterEqual(int(values["rejected_commands"]), 1)
         self.stop = True
+
+    def test_simulated_base_turns_on_the_double_ackermann_circle(self):
+        """The simulated base's true path, driven through real CAN frames, against the closed form: inner wheel
+        angle delta gives a centre radius R = L / (2 tan delta) + W / 2, and the driver picks delta for
+        R = v / omega."""
+        self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 15.0), "base never became healthy")
+        poses = Collector("sim/base_pose", Pose2D)
+        v, w = 0.3, 0.25
+        self.command = (v, w)
+        self.assertIsNotNone(self.odom.wait_for(lambda m: abs(m.twist.twist.linear.x - v) < 0.005, 6.0))
+        rospy.sleep(1.0)  # steering settled
+        t0 = rospy.get_time()
+        rospy.sleep(6.0)
+        pts = [(p.x, p.y) for p in poses.since(t0)]
+        self.command = None
+        self.stop = True
+        self.assertGreater(len(pts), 200)
+        # least-squares circle: x^2 + y^2 + D x + E y + F = 0
+        import numpy as np
+        a = np.array([[x, y, 1.0] for x, y in pts])
+        b = -np.array([x * x + y * y for x, y in pts])
+        d, e, f = np.linalg.lstsq(a, b, rcond=None)[0]
+        radius = math.sqrt(d * d / 4 + e * e / 4 - f)
+        wheelbase, track = 0.494, 0.364
+        expected = v / w
+        delta = math.atan(wheelbase / (2.0 * (expected - track / 2.0)))
+        closed_form = wheelbase / (2.0 * math.tan(delta)) + track / 2.0
+        self.assertAlmostEqual(closed_form, expected, places=9)
+        self.assertAlmostEqual(radius, closed_form, delta=0.01 * closed_form)
+        residual = max(abs(math.hypot(x + d / 2, y + e / 2) - radius) for x, y in pts)
+        self.assertLess(residual, 0.005)
+        # distance per second along the path is the speed: the base integrates the time that passed
+        arc = sum(math.hypot(x2 - x1, y2 - y1) for (x1, y1), (x2, y2) in zip(pts, pts[1:]))
+        self.assertAlmostEqual(arc / (len(pts) - 1) * 50.0, v, delta=0.02)
 
 
 if __name__ == "__main__":

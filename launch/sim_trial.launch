@@ -1,0 +1,35 @@
+<launch>
+  <!-- The walker graph for a simulated trial (scripts/trial starts this and owns /clock):
+       - F/T: sim_ft_sensor is an Axia80 on loopback (RDT over UDP, calibration over HTTP), read by the real
+         FtDriver nodelet;
+       - base: SimRangerBase answers the real CAN frames of the RangerBase nodelet on the in-process wire;
+       - camera: the trial runner publishes noisy, late, sometimes missing BODY_18 skeletons on
+         body/skeleton_raw, like the ZED adapter does.
+       Everything runs on the simulated clock (use_sim_time), which the runner advances faster than real time. -->
+  <arg name="rviz" default="false"/>
+  <arg name="controller" default="admittance" doc="steering law at start; the runner switches it per experiment"/>
+  <arg name="ft_rate" default="1000" doc="[Hz, wall clock] RDT packets per second from the simulated sensor"/>
+  <arg name="rdt_port" default="49152"/>
+  <arg name="http_port" default="18080"/>
+  <param name="/use_sim_time" value="true"/>
+
+  <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor" output="screen" required="true">
+    <param name="rate" value="$(arg ft_rate)"/>
+    <param name="records_per_packet" value="1"/>
+    <param name="port" value="$(arg rdt_port)"/>
+    <param name="http_port" value="$(arg http_port)"/>
+  </node>
+
+  <include file="$(find fuzzy_walker)/launch/walker.launch">
+    <arg name="inputs" value="external"/>
+    <arg name="base" value="sim"/>
+    <arg name="controller" value="$(arg controller)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+
+  <include file="$(find fuzzy_walker)/launch/ft_driver.launch">
+    <arg name="address" value="127.0.0.1"/>
+    <arg name="port" value="$(arg rdt_port)"/>
+    <arg name="calibration_url" value="http://127.0.0.1:$(arg http_port)/netftcalapi.xml"/>
+  </include>
+</launch>

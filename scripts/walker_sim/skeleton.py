@@ -1,0 +1,64 @@
+"""BODY_18 joint positions of a user standing behind the walker, ROS-free.
+
+Walker frame (base_link): x forward, y left, z up, metres. The user stands `behind` metres behind base_link; the
+right arm's shoulder abduction (the angle between shoulder->elbow and shoulder->hip, as the estimator computes
+it) is set exactly, the forearm reaches forward to the handle.
+"""
+import math
+
+import numpy as np
+
+# BODY_18 indices used here (ZED SDK order)
+NOSE, NECK, R_SHOULDER, R_ELBOW, R_WRIST, L_SHOULDER, L_ELBOW, L_WRIST = 0, 1, 2, 3, 4, 5, 6, 7
+R_HIP, R_KNEE, R_ANKLE, L_HIP, L_KNEE, L_ANKLE, R_EYE, L_EYE, R_EAR, L_EAR = 8, 9, 10, 11, 12, 13, 14, 15, 16, 17
+
+DEFAULT_BODY = {"shoulder_height": 1.42, "upper_arm": 0.30, "forearm": 0.27, "shoulder_half_width": 0.18,
+                "hip_height": 0.95}
+
+
+def body18(abduction_deg, body=None, behind=0.45):
+    """18 x 3 array of joints [m] in the walker frame for a right-arm abduction of abduction_deg."""
+    b = dict(DEFAULT_BODY)
+    if body:
+        b.update(body)
+    sh, hh, w = b["shoulder_height"], b["hip_height"], b["shoulder_half_width"]
+    x = -behind
+    hip_w = 0.67 * w
+    j = np.zeros((18, 3))
+    j[NECK] = (x, 0.0, sh + 0.03)
+    j[NOSE] = (x + 0.05, 0.0, sh + 0.20)
+    j[R_EYE], j[L_EYE] = (x + 0.07, -0.03, sh + 0.24), (x + 0.07, 0.03, sh + 0.24)
+    j[R_EAR], j[L_EAR] = (x + 0.03, -0.07, sh + 0.22), (x + 0.03, 0.07, sh + 0.22)
+    j[R_SHOULDER], j[L_SHOULDER] = (x, -w, sh), (x, w, sh)
+    j[R_HIP], j[L_HIP] = (x, -hip_w, hh), (x, hip_w, hh)
+    j[R_KNEE], j[L_KNEE] = (x, -hip_w, 0.52 * hh), (x, hip_w, 0.52 * hh)
+    j[R_ANKLE], j[L_ANKLE] = (x, -hip_w, 0.08), (x, hip_w, 0.08)
+    # left (impaired) arm hangs by the side
+    j[L_ELBOW] = j[L_SHOULDER] + (0.0, 0.08 * w / 0.18, -b["upper_arm"])
+    j[L_WRIST] = j[L_ELBOW] + (0.05, 0.0, -b["forearm"])
+    s, e, wr = right_arm(j[R_SHOULDER], j[R_HIP], abduction_deg, b["upper_arm"], b["forearm"])
+    j[R_SHOULDER], j[R_ELBOW], j[R_WRIST] = s, e, wr
+    return j
+
+
+def right_arm(shoulder, hip, abduction_deg, upper_arm=0.30, forearm=0.27):
+    """Shoulder, elbow and wrist with the upper arm abducted by abduction_deg from the shoulder->hip line,
+    outwards (to the user's right) in the frontal plane."""
+    s = np.asarray(shoulder, dtype=float)
+    down = np.asarray(hip, dtype=float) - s
+    down /= np.linalg.norm(down)
+    lat = np.array([0.0, -1.0, 0.0])
+    lat -= (lat @ down) * down
+    lat /= np.linalg.norm(lat)
+    r = math.radians(abduction_deg)
+    e = s + upper_arm * (math.cos(r) * down + math.sin(r) * lat)
+    w = e + np.array([forearm, 0.0, 0.0])  # forearm forward to the handle
+    return s, e, w
+
+
+def abduction_of(joints):
+    """The angle the estimator computes [deg], for checking the geometry above."""
+    a = joints[R_ELBOW] - joints[R_SHOULDER]
+    h = joints[R_HIP] - joints[R_SHOULDER]
+    c = float(a @ h / (np.linalg.norm(a) * np.linalg.norm(h)))
+    return math.degrees(math.acos(max(-1.0, min(1.0, c))))

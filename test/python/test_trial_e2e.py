@@ -1,0 +1,101 @@
+"""A short end-to-end simulated trial (one virtual user, the three tasks, both experiments) through the real
+graph: simulated Axia80 over RDT/UDP, simulated Ranger on the in-process CAN wire, noisy late camera."""
+import importlib.machinery
+import importlib.util
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+
+import pytest
+import yaml
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+TRIAL = os.path.join(ROOT, "scripts", "trial")
+TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/controller/state", "/safety/state",
+          "/sim/user", "/sim/base_pose"]
+
+
+def load_trial():
+    loader = importlib.machinery.SourceFileLoader("trial_script", TRIAL)
+    spec = importlib.util.spec_from_loader("trial_script", loader)
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+def test_every_run_gets_its_own_folder(tmp_path):
+    trial = load_trial()
+    dirs = {trial.new_run_dir(str(tmp_path)) for _ in range(5)}  # same second, five folders
+    assert len(dirs) == 5 and all(os.path.isdir(d) for d in dirs)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    if shutil.which("rosrun") is None or not os.environ.get("ROS_PACKAGE_PATH"):
+        pytest.skip("needs the built workspace sourced (scripts/run_tests.sh does this)")
+    root = tmp_path_factory.mktemp("trials")
+    p = subprocess.Popen(["rosrun", "fuzzy_walker", "trial", "--users", "5", "--out-root", str(root)],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        out, _ = p.communicate(timeout=420)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGINT)  # the runner stops the graph it started
+        out, _ = p.communicate(timeout=60)
+        pytest.fail("the trial did not finish in 7 minutes:\n" + out[-3000:])
+    (d,) = [os.path.join(root, x) for x in os.listdir(root)]
+    return p.returncode, out, d
+
+
+def test_trial_runs_both_experiments_and_prints_the_tables(run):
+    rc, out, d = run
+    assert rc == 0, out[-4000:]
+    for needle in ("Table I.", "Table II.", "Table III.", "come from a simulation", "exp2 user 5 SR rep 1 PC"):
+        assert needle in out
+    report = open(os.path.join(d, "report.md")).read()
+    assert "Table III." in report
+    for task in ("S", "SL", "SR"):
+        for what in ("heading", "torque", "path"):
+            assert os.path.getsize(os.path.join(d, "%s_%s.png" % (what, task))) > 5000
+
+
+def test_trial_thresholds_follow_the_virtual_users_table_one(run):
+    rc, out, d = run
+    prof = yaml.safe_load(open(os.path.join(d, "thresholds", "user5.yaml")))
+    assert prof["angle_low_center"] < prof["angle_middle_center"] < prof["angle_high_center"]
+    assert prof["torque_negative_center"] < prof["torque_neutral_center"] < prof["torque_positive_center"]
+    # the paper's user 5 (Table I: 39.06 L, 27.17 S, 20.34 R) comes back out of the simulated recording
+    assert prof["angle_middle_center"] == pytest.approx(27.17, abs=1.5)
+    assert prof["angle_high_center"] == pytest.approx(39.06, abs=4.0)
+    assert prof["angle_low_center"] == pytest.approx(20.34, abs=4.0)
+
+
+def test_trial_bags_hold_the_real_interfaces(run):
+    import rosbag
+    rc, out, d = run
+    for exp, law in (("exp1", "admittance"), ("exp2", "fuzzy")):
+        with rosbag.Bag(os.path.join(d, "bags", "%s_user5.bag" % exp)) as bag:
+            info = bag.get_type_and_topic_info().topics
+            for t in TOPICS:
+                assert info[t].message_count > 0, (exp, t)
+            # the F/T stream reached the controllers through the RDT driver at about 1 kHz of wall clock
+            assert info["/ft/handle"].message_count > 20 * info["/cmd/safe"].message_count / 50 * 10
+            laws = {m.controller for _, m, _ in bag.read_messages(["/controller/state"])}
+            assert law in laws
+            cmds = [m.twist for _, m, _ in bag.read_messages(["/cmd/safe"])]
+            assert all(math.isfinite(c.linear.x) and math.isfinite(c.angular.z) for c in cmds)
+            assert max(c.linear.x for c in cmds) > 0.1
+            poses = [m for _, m, _ in bag.read_messages(["/sim/base_pose"])]
+            travelled = sum(math.hypot(b.x - a.x, b.y - a.y) for a, b in zip(poses, poses[1:]))
+            assert travelled > 15.0  # three courses, 5 + 8 + 8 m, driven over CAN
+
+
+def test_trial_fuzzy_controller_lowers_wrist_torque_for_user_five(run):
+    rc, out, d = run
+    s = json.load(open(os.path.join(d, "summary.json")))
+    t3 = s["table3"]["5"]
+    for direction in ("S", "R"):
+        assert t3["%s-PC" % direction]["abs"] < t3["%s-CC" % direction]["abs"], t3
+    assert s["failures"] == []
