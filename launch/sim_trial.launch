@@ -11,7 +11,15 @@
   <arg name="ft_rate" default="1000" doc="[Hz, wall clock] RDT packets per second from the simulated sensor"/>
   <arg name="rdt_port" default="49152"/>
   <arg name="http_port" default="18080"/>
+  <arg name="speed" default="4" doc="simulated seconds per wall second (the runner's --speed)"/>
   <param name="/use_sim_time" value="true"/>
+  <!-- The F/T sensor streams on the wall clock. Under a clock `speed` times faster its samples arrive that
+       much sparser in simulated time, and any hiccup of the loaded machine lasts that much longer, so the
+       two F/T freshness limits are scaled by `speed` to keep their wall-clock meaning (50 ms of wall time).
+       Every other parameter keeps its default. -->
+  <param name="safety_supervisor/ft_timeout" value="$(eval min(0.5, 0.05 * float(speed)))"/>
+  <param name="fuzzy_controller/handle_timeout" value="$(eval 0.05 * float(speed))"/>
+  <param name="admittance_controller/handle_timeout" value="$(eval 0.05 * float(speed))"/>
 
   <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor" output="screen" required="true">
     <param name="rate" value="$(arg ft_rate)"/>

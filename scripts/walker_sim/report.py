@@ -140,6 +140,27 @@ def motion_metrics(trials):
     return res
 
 
+def safety_fractions(msgs):
+    """Share of the session each safety rule was in force, from safety/state (published on every change)."""
+    if len(msgs) < 2:
+        return {}
+    spans = {}
+    for (t0, m), (t1, _) in zip(msgs, msgs[1:]):
+        spans[m.rule] = spans.get(m.rule, 0.0) + (t1 - t0)
+    total = msgs[-1][0] - msgs[0][0]
+    return {k: v / total for k, v in sorted(spans.items(), key=lambda kv: -kv[1])} if total > 0 else {}
+
+
+def format_safety(fractions):
+    rows = ["**Safety.** Share of each session (standing between trials included) that each safety rule was "
+            "in force; anything but ok stops or slows the walker.", "",
+            "| User | Experiment | rules |", "|---|---|---|"]
+    for (user, ctrl), f in fractions.items():
+        rows.append("| %s | %s | %s |" % (user, "1 (CC)" if ctrl == "CC" else "2 (PC)",
+                                          ", ".join("%s %.1f %%" % (k, 100 * v) for k, v in f.items())))
+    return "\n".join(rows) + "\n"
+
+
 # ------------------------------------------------------------------ figures
 
 def plot_task(out_dir, task, per_user, what):

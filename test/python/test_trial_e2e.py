@@ -98,4 +98,4 @@ def test_trial_fuzzy_controller_lowers_wrist_torque_for_user_five(run):
     t3 = s["table3"]["5"]
     for direction in ("S", "R"):
         assert t3["%s-PC" % direction]["abs"] < t3["%s-CC" % direction]["abs"], t3
-    assert s["failures"] == []
+    assert s["not_completed"] == []
