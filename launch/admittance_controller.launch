@@ -1,8 +1,9 @@
 <launch>
   <!-- Loads fuzzy_walker/AdmittanceController into an existing nodelet manager. -->
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
+  <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
   <arg name="base_frame" default="base_link"/>
-  <node pkg="nodelet" type="nodelet" name="admittance_controller" args="load fuzzy_walker/AdmittanceController $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="admittance_controller" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/AdmittanceController' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="base_frame" value="$(arg base_frame)"/>
   </node>
 </launch>

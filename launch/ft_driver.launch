@@ -1,6 +1,7 @@
 <launch>
   <!-- Loads fuzzy_walker/FtDriver (ATI Axia80 / Net F/T over RDT) into an existing nodelet manager. -->
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
+  <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
   <arg name="address" default="192.168.1.1" doc="sensor IP"/>
   <arg name="port" default="49152" doc="RDT UDP port of the sensor"/>
   <arg name="calibration_url" default="http://$(arg address)/netftcalapi.xml"/>
@@ -8,7 +9,7 @@
   <arg name="tare_mode" default="software" doc="software (0x0042 to the sensor) or host"/>
   <arg name="frame_id" default="ft_sensor"/>
   <arg name="decimation" default="1"/>
-  <node pkg="nodelet" type="nodelet" name="ft_driver" args="load fuzzy_walker/FtDriver $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="ft_driver" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FtDriver' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="address" value="$(arg address)"/>
     <param name="port" value="$(arg port)"/>
     <param name="calibration_url" value="$(arg calibration_url)"/>

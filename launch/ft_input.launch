@@ -1,12 +1,13 @@
 <launch>
   <!-- Loads fuzzy_walker/FtInput into an existing nodelet manager. -->
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
+  <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="force_axis" default="x" doc="walker-frame axis of the push force: x, y or z"/>
   <arg name="force_sign" default="1.0" doc="+1 or -1"/>
   <arg name="torque_axis" default="z" doc="walker-frame axis of the steering torque: x, y or z"/>
   <arg name="torque_sign" default="1.0" doc="+1 or -1 (positive must mean counter-clockwise)"/>
-  <node pkg="nodelet" type="nodelet" name="ft_input" args="load fuzzy_walker/FtInput $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="ft_input" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FtInput' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="base_frame" value="$(arg base_frame)"/>
     <param name="force_axis" value="$(arg force_axis)"/>
     <param name="force_sign" value="$(arg force_sign)"/>

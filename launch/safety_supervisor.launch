@@ -1,8 +1,9 @@
 <launch>
   <!-- Loads fuzzy_walker/SafetySupervisor (cmd/vel in, cmd/safe out) into an existing nodelet manager. -->
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
+  <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
   <arg name="require_base" default="true" doc="false only where no base publishes base/healthy (bench tests)"/>
-  <node pkg="nodelet" type="nodelet" name="safety_supervisor" args="load fuzzy_walker/SafetySupervisor $(arg manager)" output="screen">
+  <node pkg="nodelet" type="nodelet" name="safety_supervisor" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/SafetySupervisor' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="require_base" value="$(arg require_base)"/>
   </node>
 </launch>

@@ -12,6 +12,7 @@
   <arg name="can_device" default="can0"/>
   <arg name="safety" default="true" doc="the safety supervisor between the controllers and the base (cmd/vel to cmd/safe)"/>
   <arg name="manager" default="walker_manager"/>
+  <arg name="standalone" default="false" doc="true: every nodelet in a process of its own (nodelet standalone), for comparison; ranger_base and the simulated base still share the manager, as the in-process CAN wire needs one process"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="ft_frame" default="ft_sensor"/>
   <arg name="camera_frame" default="zed2i_left_camera_frame"/>
@@ -31,22 +32,27 @@
 
   <include file="$(find fuzzy_walker)/launch/ft_input.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/keypoint_input.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/abduction_estimator.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
     <arg name="side" value="$(arg side)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/admittance_controller.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/fuzzy_controller.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
     <arg name="profile" value="$(arg profile)"/>
     <arg name="side" value="$(arg side)"/>
     <arg name="controller" value="$(arg controller)"/>
@@ -54,6 +60,7 @@
   </include>
   <include file="$(find fuzzy_walker)/launch/walker_viz.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
   </include>
 
@@ -65,6 +72,7 @@
   </include>
   <include if="$(arg safety)" file="$(find fuzzy_walker)/launch/safety_supervisor.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
     <arg name="require_base" value="$(eval base != 'none')"/>
   </include>
   <node if="$(eval base == 'sim')" pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase $(arg manager)"/>

@@ -17,6 +17,10 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <thread>
 
+#include <fuzzy_walker/CommandTiming.h>
+
+#include <mutex>
+
 #include "fuzzy_walker/core/ackermann.h"
 #include "fuzzy_walker/io/can_bus.h"
 #include "fuzzy_walker/io/ranger_driver.h"
@@ -76,6 +80,8 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("base/odom", 10);
     battery_pub_ = nh.advertise<sensor_msgs::BatteryState>("base/battery", 2);
     healthy_pub_ = nh.advertise<std_msgs::Bool>("base/healthy", 2, true);
+    pnh.param("publish_timing", publish_timing_, false);
+    if (publish_timing_) timing_pub_ = nh.advertise<CommandTiming>("base/command_timing", 50);
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("ranger_mini_v3@" + link_name_);
     updater_->add("base", this, &RangerBaseNodelet::diagnose);
@@ -93,6 +99,23 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     if (!std::isfinite(v) || !std::isfinite(w) || !std::isfinite(msg->twist.linear.y))
       NODELET_WARN_THROTTLE(1.0, "ranger_base: non-finite command rejected; sending zero");
     driver_->setCommand(v, w, now());
+    std::lock_guard<std::mutex> lock(timing_mutex_);
+    cmd_stamp_ = msg->header.stamp;
+    cmd_arrival_ = (ros::Time::now() - msg->header.stamp).toSec();
+    cmd_new_ = true;
+  }
+
+  // One CommandTiming per frame: how old the command's newest sensor sample is as the frame goes out.
+  void publishTiming() {
+    std::lock_guard<std::mutex> lock(timing_mutex_);
+    if (!publish_timing_ || cmd_stamp_.isZero()) return;
+    CommandTiming::Ptr m(new CommandTiming);
+    m->header.stamp = cmd_stamp_;
+    m->arrival_latency = cmd_arrival_;
+    m->frame_age = (ros::Time::now() - cmd_stamp_).toSec();
+    m->first_frame = cmd_new_;
+    cmd_new_ = false;
+    timing_pub_.publish(CommandTiming::ConstPtr(m));
   }
 
   // Opens the link, reads frames, and reopens after bus-off or interface down without restarting the manager.
@@ -130,6 +153,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
 
   void tick(const ros::TimerEvent& e) {
     driver_->tick(now());
+    publishTiming();
     const io::RangerStatus s = driver_->status(now());
     publishHealth(s);
     double dt = (e.current_real - e.last_real).toSec();
@@ -228,7 +252,11 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   core::Odometry2D odom_;
   std::atomic<bool> running_{false};
   std::thread rx_;
-  ros::Publisher odom_pub_, battery_pub_, healthy_pub_;
+  ros::Publisher odom_pub_, battery_pub_, healthy_pub_, timing_pub_;
+  std::mutex timing_mutex_;
+  ros::Time cmd_stamp_;
+  double cmd_arrival_{0};
+  bool cmd_new_{false}, publish_timing_{false};
   ros::Subscriber cmd_sub_;
   ros::Timer timer_, slow_timer_;
   tf2_ros::TransformBroadcaster tf_;

@@ -40,14 +40,17 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     subs_.push_back(nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe("ft/handle", 20, &SafetySupervisorNodelet::handleCb, this, ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<std_msgs::Bool>("ft/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
+      boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.ft_healthy = m->data;
       in_.ft_healthy_time = now();
     }));
     subs_.push_back(nh.subscribe<std_msgs::Bool>("base/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
+      boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.base_healthy = m->data;
       in_.base_time = now();
     }));
     subs_.push_back(nh.subscribe<Abduction>("intent/abduction", 5, [this](const Abduction::ConstPtr& m) {
+      boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.vision_valid = m->valid;
       in_.vision_time = now();
     }));
@@ -85,13 +88,18 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     c = last_good_;
   }
 
+  // Each command is judged and forwarded when it arrives (no wait for a timer); the timer only steps when
+  // commands stop, so the base then gets zeros at the nominal rate.
   void cmdCb(const geometry_msgs::TwistStamped::ConstPtr& m) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
     in_.cmd_linear = m->twist.linear.x;
     in_.cmd_angular_dps = m->twist.angular.z * 180.0 / M_PI;
     if (!std::isfinite(m->twist.linear.y) || !std::isfinite(m->twist.linear.z)) in_.cmd_linear = NAN;
     in_.cmd_time = now();
+    step(m->header.stamp);
   }
   void handleCb(const HandleInput::ConstPtr& m) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
     in_.push_force = m->push_force;
     in_.handle_time = now();
   }
@@ -111,15 +119,25 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     return true;
   }
   void setEstop(bool on, const char* by) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
     if (on != in_.estop) {
       if (on) NODELET_ERROR("safety_supervisor: E-STOP engaged by %s", by);
       else NODELET_WARN("safety_supervisor: e-stop released by %s", by);
     }
     in_.estop = on;
-    if (on) tick(ros::TimerEvent());  // act now, not at the next period
+    if (on) step(ros::Time(now()));  // act now, not at the next period
   }
 
   void tick(const ros::TimerEvent&) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    const double t = now();
+    // commands have stopped for a period: step on every tick, so the base gets zeros at the nominal rate
+    const bool commands_stopped = in_.cmd_time < 0 || t - in_.cmd_time > 1.0 / rate_;
+    if (t < last_tick_ || (commands_stopped && (last_tick_ < 0 || t - last_tick_ >= 0.5 / rate_))) step(ros::Time(t));
+  }
+
+  // stamp: the time of the data behind the command (the controller's newest sensor sample)
+  void step(const ros::Time& stamp) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const double t = now();
     in_.now = t;
@@ -127,7 +145,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     last_tick_ = t;
     const core::SafetyOutput out = supervisor_.step(in_, dt);
     geometry_msgs::TwistStamped::Ptr cmd(new geometry_msgs::TwistStamped);
-    cmd->header.stamp = ros::Time(t);
+    cmd->header.stamp = stamp.isZero() ? ros::Time(t) : stamp;
     cmd->header.frame_id = base_frame_;
     cmd->twist.linear.x = out.linear;
     cmd->twist.angular.z = out.angular_dps * M_PI / 180.0;

@@ -62,16 +62,38 @@ class ControllerNodelet : public nodelet::Nodelet {
     }
   }
 
+  // The F/T sample nearest each control instant runs the step at once, so a command leaves within
+  // microseconds of its newest sample instead of waiting up to a period for a timer. The instants advance by
+  // exactly one period, so the command rate stays the configured one whatever the F/T rate (>= it).
   void handleCb(const HandleInput::ConstPtr& msg) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
     handle_ = msg;
-    handle_received_ = ros::Time::now();
+    const ros::Time now = ros::Time::now();
+    if (!handle_received_.isZero() && now > handle_received_) {
+      const double gap = std::min((now - handle_received_).toSec(), 1.0 / rate_);
+      sample_interval_ += 0.05 * (gap - sample_interval_);
+    }
+    handle_received_ = now;
+    const double early = std::min(0.5 * sample_interval_, 0.25 / rate_);  // a sample this close counts as on time
+    if (next_step_.isZero() || now.toSec() >= next_step_.toSec() - early || now < last_step_) step(now);
   }
 
-  void tick(const ros::TimerEvent& e) {
+  // The timer is the watchdog: once samples have stopped for a period it steps on every tick (the core then
+  // commands zero), so the base keeps getting commands at the configured rate.
+  void tick(const ros::TimerEvent&) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const ros::Time now = ros::Time::now();
-    double dt = (e.current_real - e.last_real).toSec();
-    if (!(dt > 0.0) || dt > 0.1) dt = 1.0 / rate_;  // first tick, or a stall: one nominal period
+    const bool samples_stopped = handle_received_.isZero() || (now - handle_received_).toSec() > 1.0 / rate_;
+    if (now < last_step_ || (samples_stopped && (last_step_.isZero() || (now - last_step_).toSec() >= 0.5 / rate_)))
+      step(now);
+  }
+
+  void step(const ros::Time& now) {
+    double dt = last_step_.isZero() ? 0.0 : (now - last_step_).toSec();
+    if (!(dt > 0.0) || dt > 0.1) dt = 1.0 / rate_;  // first step, or a stall: one nominal period
+    last_step_ = now;
+    const ros::Duration period(1.0 / rate_);
+    next_step_ = next_step_.isZero() || (now - next_step_).toSec() > 0.5 / rate_ ? now + period : next_step_ + period;
     core::ControlInput in;
     in.handle_valid = handle_ && have_good_ && (now - handle_received_).toSec() <= handle_timeout_;
     if (in.handle_valid) {
@@ -82,7 +104,8 @@ class ControllerNodelet : public nodelet::Nodelet {
     const core::ControlOutput out = controller_.step(in, dt);
 
     geometry_msgs::TwistStamped::Ptr cmd(new geometry_msgs::TwistStamped);
-    cmd->header.stamp = now;
+    // stamped with the newest sensor sample behind it, so downstream can tell how old the command's data is
+    cmd->header.stamp = in.handle_valid && !handle_->header.stamp.isZero() ? handle_->header.stamp : now;
     cmd->header.frame_id = base_frame_;
     cmd->twist.linear.x = out.linear;
     cmd->twist.angular.z = out.angular_dps * M_PI / 180.0;
@@ -115,7 +138,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   Config last_good_;
   bool have_good_{false};
   HandleInput::ConstPtr handle_;
-  ros::Time handle_received_;
+  ros::Time handle_received_, last_step_, next_step_;
+  double sample_interval_{0.001};  // [s] smoothed F/T inter-arrival time
   ros::Publisher cmd_pub_, state_pub_;
   ros::Subscriber handle_sub_;
   ros::Timer timer_;

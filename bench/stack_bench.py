@@ -1,0 +1,229 @@
+#!/usr/bin/env python3
+"""Whole-stack benchmark: sensor-to-command latency, command age at the base, CPU and RSS of the graph.
+
+The walker graph (walker.launch, inputs external, simulated base on the in-process CAN wire) runs on its own
+ROS master with the simulated Axia80 streaming real-time RDT at 1 kHz (one record per UDP packet) into the
+FtDriver nodelet, a 30 Hz BODY_18 skeleton from this script, and the RangerBase nodelet writing 0x111 at
+50 Hz. It runs twice, in one run of this script: all nodelets in one manager, then every nodelet in a process
+of its own (`nodelet standalone`; ranger_base and the simulated base stay together, the in-process wire
+needs one process).
+
+RangerBase publishes base/command_timing (~publish_timing) for every 0x111 frame. A command's stamp is the
+stamp of the newest F/T sample behind it: the driver's RDT sample time, i.e. the moment the packet left the
+simulated sensor plus the smallest loopback delay seen (microseconds). So, per command:
+- path A = received by ranger_base - stamp  (RDT packet -> command ready at the CAN output nodelet);
+- path B = first 0x111 frame carrying it written - stamp  (-> CAN frame written; includes the wait for the
+  base's 50 Hz send tick);
+- command age = every frame's write time - stamp.
+CPU is the graph processes' user+system time over the window, in % of one core; RSS is sampled every 5 s.
+
+Usage: bench/stack_bench.py [--seconds 60] [--json FILE]     (run from scripts/bench.sh)
+"""
+import argparse
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "scripts"))
+
+LAUNCH = """<launch>
+  <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor">
+    <param name="rate" value="1000"/><param name="records_per_packet" value="1"/>
+    <param name="port" value="{rdt}"/><param name="http_port" value="{http}"/>
+    <rosparam param="wrench">[15.0, 0.0, 0.0, 0.0, 0.0, 0.3]</rosparam>
+  </node>
+  <include file="$(find fuzzy_walker)/launch/walker.launch">
+    <arg name="inputs" value="external"/><arg name="base" value="sim"/><arg name="controller" value="fuzzy"/>
+    <arg name="standalone" value="{standalone}"/>
+  </include>
+  <include file="$(find fuzzy_walker)/launch/ft_driver.launch">
+    <arg name="address" value="127.0.0.1"/><arg name="port" value="{rdt}"/>
+    <arg name="calibration_url" value="http://127.0.0.1:{http}/netftcalapi.xml"/>
+    <arg name="standalone" value="{standalone}"/>
+  </include>
+  <param name="ranger_base/publish_timing" value="true"/>
+</launch>"""
+
+
+def free_port(kind=socket.SOCK_STREAM):
+    s = socket.socket(socket.AF_INET, kind)
+    s.bind(("127.0.0.1", 0))
+    p = s.getsockname()[1]
+    s.close()
+    return p
+
+
+def descendants(pid):
+    """PIDs of every process below pid (from /proc), without pid itself."""
+    children = {}
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                ppid = int(open("/proc/%s/stat" % d).read().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+            children.setdefault(ppid, []).append(int(d))
+    out, todo = [], [pid]
+    while todo:
+        for c in children.get(todo.pop(), []):
+            out.append(c)
+            todo.append(c)
+    return out
+
+
+def cmdline(pid):
+    try:
+        return open("/proc/%d/cmdline" % pid, "rb").read().replace(b"\0", b" ").decode(errors="replace")
+    except OSError:
+        return ""
+
+
+def cpu_ticks(pid):
+    f = open("/proc/%d/stat" % pid).read().rsplit(")", 1)[1].split()
+    return int(f[11]) + int(f[12])  # utime + stime
+
+
+def rss_kb(pid):
+    for line in open("/proc/%d/status" % pid):
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1])
+    return 0
+
+
+def graph_pids(launch_pid):
+    """The walker stack's processes: the nodelet manager(s) and the standalone nodelets. Not counted: the
+    simulators, roslaunch, the master, this script, and the idle `nodelet load` clients roslaunch keeps alive
+    for each nodelet in a manager."""
+    out = []
+    for p in descendants(launch_pid):
+        c = cmdline(p).split()
+        if len(c) >= 2 and c[0].endswith("nodelet") and c[1] in ("manager", "standalone"):
+            out.append(p)
+        elif len(c) >= 3 and "nodelet" in c[1] and c[2] in ("manager", "standalone"):  # via the interpreter
+            out.append(p)
+    return out
+
+
+def run_config(standalone, seconds, log):
+    import rospy  # noqa: F401  (after ROS_MASTER_URI is set)
+
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
+    os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
+    with tempfile.NamedTemporaryFile("w", suffix=".launch", delete=False) as f:
+        f.write(LAUNCH.format(rdt=free_port(socket.SOCK_DGRAM), http=free_port(),
+                              standalone="true" if standalone else "false"))
+        launch_file = f.name
+    proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
+                            stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        return measure(proc, seconds)
+    finally:
+        os.killpg(proc.pid, signal.SIGINT)  # roslaunch's session: everything it started, nothing else
+        try:
+            proc.wait(30)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+        os.unlink(launch_file)
+
+
+def measure(proc, seconds):
+    import rosgraph
+    import rospy
+    from fuzzy_walker.msg import CommandTiming, Keypoint3D, Skeleton
+    from walker_sim.skeleton import body18
+
+    t0 = time.monotonic()
+    while not rosgraph.is_master_online():
+        if time.monotonic() - t0 > 30:
+            raise RuntimeError("no ROS master")
+        time.sleep(0.2)
+    rospy.init_node("stack_bench", anonymous=True, disable_signals=True)
+    skel_pub = rospy.Publisher("body/skeleton_raw", Skeleton, queue_size=5)
+    timings = []
+    rospy.Subscriber("base/command_timing", CommandTiming, lambda m: timings.append(m), queue_size=200)
+    joints = body18(27.0)
+
+    def skeleton(_):
+        m = Skeleton()
+        m.header.stamp = rospy.Time.now()
+        m.header.frame_id = "base_link"
+        m.track_id = 1
+        for j in range(18):
+            k = Keypoint3D()
+            k.position.x, k.position.y, k.position.z = (float(v) for v in joints[j])
+            k.confidence, k.valid = 0.9, True
+            m.keypoints[j] = k
+        skel_pub.publish(m)
+
+    timer = rospy.Timer(rospy.Duration(1.0 / 30.0), skeleton)
+    # warm up: the driver fetches calibration, the base enters CAN mode, the walker starts moving
+    deadline = time.monotonic() + 40.0
+    while time.monotonic() < deadline and not [t for t in timings if t.arrival_latency < 0.05]:
+        time.sleep(0.2)
+    time.sleep(3.0)
+    pids = graph_pids(proc.pid)
+    timings.clear()
+    c0 = {p: cpu_ticks(p) for p in pids}
+    w0 = time.monotonic()
+    rss = [(0.0, sum(rss_kb(p) for p in pids))]
+    while time.monotonic() - w0 < seconds:
+        time.sleep(5.0)
+        rss.append((time.monotonic() - w0, sum(rss_kb(p) for p in pids)))
+    wall = time.monotonic() - w0
+    cpu = sum(cpu_ticks(p) - c0[p] for p in pids) / os.sysconf("SC_CLK_TCK") / wall * 100.0
+    frames = list(timings)
+    timer.shutdown()
+    rospy.signal_shutdown("done")
+    a = np.array([t.arrival_latency for t in frames if t.first_frame]) * 1e6
+    b = np.array([t.frame_age for t in frames if t.first_frame]) * 1e6
+    age = np.array([t.frame_age for t in frames]) * 1e6
+    pct = lambda x: {"p50": float(np.percentile(x, 50)), "p99": float(np.percentile(x, 99)),  # noqa: E731
+                     "max": float(np.max(x)), "n": int(len(x))} if len(x) else None
+    return {"path_a_us": pct(a), "path_b_us": pct(b), "command_age_us": pct(age), "cpu_percent": cpu,
+            "processes": len(pids), "rss_kb": rss, "rss_growth_kb": rss[-1][1] - rss[1][1] if len(rss) > 1 else 0,
+            "frames": len(frames), "frame_rate_hz": len(frames) / wall}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seconds", type=float, default=60.0)
+    ap.add_argument("--json", help="write the figures here")
+    ap.add_argument("--log", default=os.devnull, help="roslaunch output")
+    args = ap.parse_args()
+    res = {}
+    with open(args.log, "a") as log:
+        for name, standalone in (("one_manager", False), ("standalone", True)):
+            print("stack_bench: %s, %.0f s ..." % (name, args.seconds), flush=True)
+            res[name] = run_child(name, args.seconds, log)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(res, f, indent=1)
+    print(json.dumps(res))
+
+
+def run_child(name, seconds, log):
+    """Each configuration in a fresh interpreter: rospy cannot initialise a second node in one process."""
+    p = subprocess.run([sys.executable, os.path.realpath(__file__), "--child", name, "--seconds", str(seconds)],
+                       stdout=subprocess.PIPE, stderr=log, text=True)
+    if p.returncode != 0:
+        raise RuntimeError("stack_bench: the %s run failed (exit %d)" % (name, p.returncode))
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+if __name__ == "__main__":
+    if len(sys.argv) > 2 and sys.argv[1] == "--child":
+        name = sys.argv[2]
+        secs = float(sys.argv[4])
+        print(json.dumps(run_config(name == "standalone", secs, sys.stderr)))
+    else:
+        main()

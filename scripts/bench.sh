@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Performance of the whole stack (issue 9), one table: latency (one manager vs standalone processes), CPU
+# and RSS over FW_BENCH_SECONDS (default 60) at nominal rates, fuzzy engine vs fuzzylite, F/T lossless rate,
+# command age at the base. About 6 minutes. Needs scripts/setup.sh first.
+set -euo pipefail
+source "$(dirname "$0")/common.sh"
+"$here/scripts/build.sh" all >/dev/null
+set +u
+source "$ws/devel/setup.bash"
+set -u
+export ROS_HOME="${ROS_HOME:-$ws/ros_home}"
+export FW_BENCH_ENGINE="$ws/devel/lib/fuzzy_walker/bench_fuzzy_engine"
+export FW_BENCH_LOG="$ws/bench.log"
+: > "$FW_BENCH_LOG"
+/usr/bin/python3 "$here/bench/run_all.py"
