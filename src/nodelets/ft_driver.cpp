@@ -178,7 +178,11 @@ class FtDriverNodelet : public nodelet::Nodelet {
 
   void handle(const rdt::Record& r, double received) {
     uint32_t lost = 0;
-    const rdt::SequenceTracker::Kind kind = tracker_.update(r.rdt_sequence, &lost);
+    rdt::SequenceTracker::Kind kind;
+    {
+      std::lock_guard<std::mutex> lock(tracker_mutex_);  // diagnostics read the counters from another thread
+      kind = tracker_.update(r.rdt_sequence, &lost);
+    }
     if (kind == rdt::SequenceTracker::Kind::Duplicate || kind == rdt::SequenceTracker::Kind::Late) return;
     if (kind == rdt::SequenceTracker::Kind::First && r.rdt_sequence == 1) have_clock_ = false;
     status_ = r.status;
@@ -265,10 +269,13 @@ class FtDriverNodelet : public nodelet::Nodelet {
     d.addf("rate_hz", "%.1f", rate);
     d.add("records", records);
     d.add("published", published_.load());
-    d.add("lost", tracker_.lost());
-    d.add("duplicates", tracker_.duplicates());
-    d.add("out_of_order", tracker_.late());
-    d.add("stream_restarts", tracker_.restarts());
+    {
+      std::lock_guard<std::mutex> lock(tracker_mutex_);
+      d.add("lost", tracker_.lost());
+      d.add("duplicates", tracker_.duplicates());
+      d.add("out_of_order", tracker_.late());
+      d.add("stream_restarts", tracker_.restarts());
+    }
     d.add("malformed_packets", malformed_.load());
     d.addf("status_word", "0x%08x", status);
     std::string bits;
@@ -286,6 +293,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
   std::atomic<bool> running_{false}, calibrated_{false};
   std::thread rx_;
   rdt::SequenceTracker tracker_;
+  std::mutex tracker_mutex_;
   std::atomic<uint32_t> status_{0};
   std::atomic<double> last_record_{-1e9};
   std::atomic<unsigned long> records_{0}, published_{0}, malformed_{0};
