@@ -29,6 +29,12 @@ FAULTS = {
 REACTION = 0.1 + 0.03  # the 100 ms budget plus one delivery hop and a period of jitter
 
 
+def arrivals(collector, t0, value):
+    """(arrival time, value) of the messages received since t0."""
+    with collector.lock:
+        return [(t, value(m)) for t, m in collector.items if t >= t0]
+
+
 class Safety(unittest.TestCase):
     def test_rule(self):
         fault = rospy.get_param("~fault")
@@ -77,18 +83,18 @@ class Safety(unittest.TestCase):
         t1 = rospy.get_time()
         if fault == "vision":  # steering comes back, rate-limited (180 deg/s^2)
             self.assertIsNotNone(safe.wait_for(lambda m: abs(m.twist.angular.z) > 0.5, 10.0), "no steering after vision")
-            # per command, against the time between their stamps (commands follow the F/T samples, so the
-            # spacing is a period give or take a sample interval), with 5 ms for the receive jitter
-            turn = [(m.header.stamp.to_sec(), abs(m.twist.angular.z)) for m in safe.since(t1)]
+            # per command, against the time between their arrivals here (the supervisor integrates over the
+            # time between the commands it receives), with 10 ms for the jitter of two deliveries
+            turn = arrivals(safe, t1, lambda m: abs(m.twist.angular.z))
             for (ta, a), (tb, b) in zip(turn, turn[1:]):
-                self.assertLessEqual(b - a, math.radians(180.0) * (tb - ta + 0.005) + 1e-6, "steering came back in a jump")
+                self.assertLessEqual(b - a, math.radians(180.0) * (tb - ta + 0.01) + 1e-6, "steering came back in a jump")
             return
         self.assertIsNotNone(safe.wait_for(lambda m: m.twist.linear.x > 0.2, 10.0), "%s: no recovery" % fault)
-        ramp = [(m.header.stamp.to_sec(), m.twist.linear.x) for m in safe.since(t1)]
+        ramp = arrivals(safe, t1, lambda m: m.twist.linear.x)
         moving = [(t, v) for t, v in ramp if v > 0]
         self.assertTrue(moving and moving[0][1] <= 0.8 * 0.02 * 2 + 1e-6, "did not resume from rest: %s" % ramp[:5])
         for (ta, a), (tb, b) in zip(moving, moving[1:]):
-            self.assertLessEqual(b - a, 0.8 * (tb - ta + 0.005) + 1e-6, "resumed faster than the acceleration limit")
+            self.assertLessEqual(b - a, 0.8 * (tb - ta + 0.01) + 1e-6, "resumed faster than the acceleration limit")
 
 
 if __name__ == "__main__":
