@@ -172,8 +172,16 @@ class FtDriverNodelet : public nodelet::Nodelet {
     const double offset = received - sensor_time;
     // follow a smaller delay at once, a larger one slowly (clock drift, or a re-anchored stream)
     offset_ = offset < offset_ ? offset : offset_ + 0.001 * (offset - offset_);
-    if (std::fabs(offset - offset_) > 0.5) offset_ = offset;  // sensor restarted its counter
-    return ros::Time(sensor_time + offset_);
+    double stamp = sensor_time + offset_;
+    if (std::fabs(offset - offset_) > 0.5) {
+      offset_ = offset;  // sensor restarted its counter: re-anchor, the stamps may jump
+      stamp = received;
+    } else if (stamp <= last_stamp_) {
+      // records read in one batch can both lower the offset and land on the same instant; keep the order
+      stamp = last_stamp_ + 1e-6;
+    }
+    last_stamp_ = stamp;
+    return ros::Time(stamp);
   }
 
   void handle(const rdt::Record& r, double received) {
@@ -300,7 +308,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
   unsigned long decimation_count_{0}, last_records_{0};
   bool have_clock_{false}, have_healthy_{false}, last_healthy_{false};
   uint32_t ft_base_{0};
-  double offset_{0}, last_diag_{0}, last_heartbeat_{-1e9};
+  double offset_{0}, last_diag_{0}, last_heartbeat_{-1e9}, last_stamp_{-1e9};
   std::mutex bias_mutex_;
   std::deque<std::array<double, 6>> recent_;
   std::array<double, 6> bias_{};

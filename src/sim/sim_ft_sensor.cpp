@@ -96,6 +96,7 @@ class SimFtSensor {
     bool streaming = false;
     int per_packet = 1;
     uint32_t rdt_seq = 0, ft_seq = 0;
+    uint64_t adc_records = 0;  // records since power-up: ft_sequence follows them at ft_rate
     std::array<int32_t, 6> bias{};
     std::size_t csv_row = 0;
     std::mt19937 rng(7);
@@ -135,6 +136,7 @@ class SimFtSensor {
         fault = fault_;
         if (fault_ == "restart") {  // as after a power cycle: the stream counts from 1 again
           rdt_seq = 0;
+          adc_records = 0;
           fault_.clear();
         }
       }
@@ -151,7 +153,8 @@ class SimFtSensor {
       for (int i = 0; i < per_packet; ++i) {
         rdt::Record r;
         r.rdt_sequence = ++rdt_seq;
-        ft_seq += static_cast<uint32_t>(std::lround(ft_rate_ / rate_));
+        // the ADC sample this record is, so ft_sequence counts at ft_rate like the sensor's (not rounded per step)
+        ft_seq = static_cast<uint32_t>(std::llround(static_cast<double>(++adc_records) * ft_rate_ / rate_));
         r.ft_sequence = ft_seq;
         r.status = status;
         r.counts = counts(csv_row++, bias);
