@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Performance of the whole stack (issue 9), one table: latency (one manager vs standalone processes), CPU
 # and RSS over FW_BENCH_SECONDS (default 60) at nominal rates, fuzzy engine vs fuzzylite, F/T lossless rate,
-# command age at the base. About 6 minutes. Needs scripts/setup.sh first.
+# command age at the base. About 4 minutes. Needs scripts/setup.sh first.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 "$here/scripts/build.sh" all >/dev/null
