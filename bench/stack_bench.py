@@ -107,14 +107,10 @@ def graph_pids(launch_pid):
         c = cmdline(p).split()
         if len(c) >= 2 and c[0].endswith("nodelet") and c[1] in ("manager", "standalone"):
             out.append(p)
-        elif len(c) >= 3 and "nodelet" in c[1] and c[2] in ("manager", "standalone"):  # via the interpreter
-            out.append(p)
     return out
 
 
 def run_config(standalone, seconds, log):
-    import rospy  # noqa: F401  (after ROS_MASTER_URI is set)
-
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]

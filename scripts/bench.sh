@@ -4,11 +4,7 @@
 # command age at the base. About 4 minutes. Needs scripts/setup.sh first.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
-"$here/scripts/build.sh" all >/dev/null
-set +u
-source "$ws/devel/setup.bash"
-set -u
-export ROS_HOME="${ROS_HOME:-$ws/ros_home}"
+use_built_workspace
 export FW_BENCH_ENGINE="$ws/devel/lib/fuzzy_walker/bench_fuzzy_engine"
 export FW_BENCH_LOG="$ws/bench.log"
 : > "$FW_BENCH_LOG"

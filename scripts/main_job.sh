@@ -6,9 +6,5 @@
 # Output: a new timestamped folder under ${FW_TRIALS_DIR:-<workspace>/trials}.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
-"$here/scripts/build.sh" all >/dev/null
-set +u
-source "$ws/devel/setup.bash"
-set -u
-export ROS_HOME="${ROS_HOME:-$ws/ros_home}"
+use_built_workspace
 exec rosrun fuzzy_walker trial --out-root "${FW_TRIALS_DIR:-$ws/trials}" "$@"

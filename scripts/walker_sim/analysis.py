@@ -132,12 +132,26 @@ def centred(x, window, min_valid=None):
     return out
 
 
+def check_params(params):
+    """DEFAULTS updated with params; raises AnalysisError for an unknown, non-finite or absurd one."""
+    p = dict(DEFAULTS)
+    p.update(params or {})
+    unknown = set(p) - set(DEFAULTS)
+    if unknown:
+        raise AnalysisError("unknown analysis parameter(s) %s" % ", ".join(sorted(unknown)))
+    for k, v in p.items():  # each a finite number > 0 (trim may be 0)
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and (v > 0 or (k == "trim" and v == 0))):
+            raise AnalysisError("analysis parameter %s must be a finite number > 0 (got %r)" % (k, v))
+    if int(p["rate_window"]) != p["rate_window"]:
+        raise AnalysisError("analysis parameter rate_window must be a whole number of samples")
+    return p
+
+
 def analyse(series, side="right", params=None):
     """series: dict with 'angle', 'torque', 'speed', 'yaw_rate', each a (times, values) pair.
 
     Returns a dict with 'trials', 'table1', 'table2', 'profile' and the smoothed samples per label."""
-    p = dict(DEFAULTS)
-    p.update(params or {})
+    p = check_params(params)
     if side not in ("right", "left"):
         raise AnalysisError("side must be right or left (got %r)" % (side,))
     for k in ("angle", "torque", "speed", "yaw_rate"):
@@ -299,6 +313,8 @@ def read_bag(path, extra=()):
                     s["torque"][0].append(msg.header.stamp.to_sec())
                     s["torque"][1].append(msg.yaw_torque)
             elif topic == TOPICS["odom"]:
+                if not (math.isfinite(msg.twist.twist.linear.x) and math.isfinite(msg.twist.twist.angular.z)):
+                    continue
                 st = msg.header.stamp.to_sec()
                 s["speed"][0].append(st)
                 s["speed"][1].append(msg.twist.twist.linear.x)

@@ -270,6 +270,38 @@ def test_calibrate_refuses_bad_usage(tmp_path):
     assert r.returncode == 3 and "cannot read" in r.stderr
 
 
+@pytest.mark.parametrize("bad", [{"trim": -1.0}, {"turn_rate": float("nan")}, {"max_gap": 0.0},
+                                 {"rate_window": 2.5}, {"moving_speed": float("inf")}, {"window": 60}])
+def test_absurd_analysis_parameters_are_refused(bad):
+    with pytest.raises(analysis.AnalysisError, match="parameter"):
+        analysis.analyse(synthetic_session(), params=bad)
+
+
+def test_calibrate_refuses_absurd_parameters(tmp_path):
+    (tmp_path / "x.bag").write_bytes(b"")  # checked before the bag is opened
+    r = calibrate(str(tmp_path / "x.bag"), "--side", "right", "--out", str(tmp_path / "u.yaml"), "--turn-rate", "-0.1")
+    assert r.returncode == 2 and "turn_rate" in r.stderr
+
+
+def test_non_finite_odometry_in_a_bag_is_skipped(tmp_path):
+    pytest.importorskip("rosbag")
+    import rosbag
+    import rospy
+    from nav_msgs.msg import Odometry
+    bag = str(tmp_path / "nan.bag")
+    write_bag(bag, synthetic_session())
+    with rosbag.Bag(bag, "a") as b:
+        for k in range(50):
+            m = Odometry()
+            m.header.stamp = rospy.Time.from_sec(1000.0 + 15.0 + 0.013 * k)
+            m.twist.twist.linear.x = float("nan")
+            b.write("/base/odom", m, m.header.stamp)
+    series, _ = analysis.read_bag(bag)
+    assert np.all(np.isfinite(series["speed"][1])) and np.all(np.isfinite(series["yaw_rate"][1]))
+    r = analysis.analyse(series)
+    assert [t["type"] for t in r["trials"]] == ["SL", "SR", "S", "SL", "SR"]
+
+
 def test_calibrate_session_without_right_turns_says_so(tmp_path):
     pytest.importorskip("rosbag")
     bag = str(tmp_path / "left_only.bag")

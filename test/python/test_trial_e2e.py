@@ -80,8 +80,10 @@ def test_trial_bags_hold_the_real_interfaces(run):
             info = bag.get_type_and_topic_info().topics
             for t in TOPICS:
                 assert info[t].message_count > 0, (exp, t)
-            # the F/T stream reached the controllers through the RDT driver at about 1 kHz of wall clock
-            assert info["/ft/handle"].message_count > 20 * info["/cmd/safe"].message_count / 50 * 10
+            # the F/T stream reached the controllers through the RDT driver at 1 kHz of wall clock, i.e.
+            # 250 Hz of the 4x simulated clock: about 5 handle samples per 50 Hz command
+            ratio = info["/ft/handle"].message_count / info["/cmd/safe"].message_count
+            assert 3.5 < ratio < 6.5, ratio
             laws = {m.controller for _, m, _ in bag.read_messages(["/controller/state"])}
             assert law in laws
             cmds = [m.twist for _, m, _ in bag.read_messages(["/cmd/safe"])]
