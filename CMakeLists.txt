@@ -44,7 +44,8 @@ add_message_files(FILES Keypoint3D.msg Skeleton.msg Keypoint2D.msg Keypoints2D.m
   ControllerState.msg SafetyState.msg SimUser.msg CommandTiming.msg CanFrame.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # must precede catkin_package()
-generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg cfg/Safety.cfg)
+generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg cfg/Safety.cfg
+  cfg/Handle.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -73,6 +74,8 @@ add_library(${PROJECT_NAME}_core
   src/core/text_layout.cpp
   src/core/wrench_tare.cpp
   src/core/step_scheduler.cpp
+  src/core/contact.cpp
+  src/core/handle.cpp
 )
 fw_warnings(${PROJECT_NAME}_core)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -fopenmp-simd)
@@ -83,6 +86,7 @@ add_library(${PROJECT_NAME}_io
   src/io/ranger_driver.cpp
   src/io/netft_calibration.cpp
   src/io/rdt_client.cpp
+  src/io/realtime.cpp
 )
 target_link_libraries(${PROJECT_NAME}_io ${PROJECT_NAME}_core ${CURL_LIBRARIES} ${FW_TINYXML2} pthread)
 fw_warnings(${PROJECT_NAME}_io)
@@ -162,6 +166,8 @@ install(FILES nodelet_plugins.xml zed_plugins.xml sim_plugins.xml DESTINATION ${
 install(DIRECTORY launch cfg config rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/synthetic_inputs scripts/trial scripts/calibrate scripts/preflight
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# the manager's launch-prefix for realtime_priority:=N, found by walker.launch as $(find fuzzy_walker)/scripts/
+install(PROGRAMS scripts/realtime_exec DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
 
 # ---------------------------------------------------------------- tests
 if(CATKIN_ENABLE_TESTING)

@@ -19,6 +19,7 @@
   <arg name="rviz" default="false"/>
   <arg name="manager" default="walker_manager"/>
   <arg name="standalone" default="false"/>
+  <arg name="safety_ceiling" default="" doc="as walker.launch's: a YAML capping what reconfigure may loosen"/>
 
   <include file="$(find fuzzy_walker)/launch/walker.launch">
     <arg name="walker" value="$(arg walker)"/>
@@ -31,6 +32,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="safety_ceiling" value="$(arg safety_ceiling)"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase $(arg manager)"/>
   <node pkg="fuzzy_walker" type="synthetic_inputs" name="synthetic_inputs" output="screen">

@@ -9,6 +9,7 @@
   <arg name="tare_mode" default="software" doc="software (0x0042 to the sensor) or host"/>
   <arg name="frame_id" default="ft_sensor"/>
   <arg name="decimation" default="1"/>
+  <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-99) of the receive thread; 0: normal scheduling"/>
   <node pkg="nodelet" type="nodelet" name="ft_driver" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FtDriver' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="address" value="$(arg address)"/>
     <param name="port" value="$(arg port)"/>
@@ -17,5 +18,6 @@
     <param name="tare_mode" value="$(arg tare_mode)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
     <param name="decimation" value="$(arg decimation)"/>
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
   </node>
 </launch>

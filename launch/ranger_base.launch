@@ -7,6 +7,7 @@
   <arg name="spot_turn" default="hold" doc="hold or spin: what omega with v = 0 does"/>
   <arg name="spin_bytes" default="angular" doc="angular (bytes 2-3) or lateral (bytes 4-5, wheel speed)"/>
   <arg name="publish_tf" default="false"/>
+  <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-99) of the receive thread; 0: normal scheduling"/>
   <node pkg="nodelet" type="nodelet" name="ranger_base" args="load fuzzy_walker/RangerBase $(arg manager)" output="screen">
     <remap from="base/cmd" to="$(arg cmd_topic)"/>
     <param name="interface" value="$(arg interface)"/>
@@ -14,5 +15,6 @@
     <param name="spot_turn" value="$(arg spot_turn)"/>
     <param name="spin_bytes" value="$(arg spin_bytes)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
   </node>
 </launch>

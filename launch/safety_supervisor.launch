@@ -3,7 +3,9 @@
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
   <arg name="require_base" default="true" doc="false only where no base publishes base/healthy (bench tests)"/>
+  <arg name="ceiling" default="" doc="YAML of Safety.cfg keys: how far reconfigure may loosen each limit (empty: the launch values are the ceiling)"/>
   <node pkg="nodelet" type="nodelet" name="safety_supervisor" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/SafetySupervisor' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="require_base" value="$(arg require_base)"/>
+    <rosparam if="$(eval ceiling != '')" command="load" file="$(arg ceiling)" ns="ceiling"/>
   </node>
 </launch>

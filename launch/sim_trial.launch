@@ -9,22 +9,24 @@
        Everything runs on the simulated clock (use_sim_time), which the runner advances faster than real time. -->
   <arg name="rviz" default="false"/>
   <arg name="controller" default="admittance" doc="steering law at start; the runner switches it per experiment"/>
-  <arg name="ft_rate" default="1000" doc="[Hz, wall clock] RDT packets per second from the simulated sensor"/>
+  <arg name="ft_rate" default="1000" doc="[Hz, wall clock] unused while the sensor samples the runner's wrenches (sampling wrench)"/>
   <arg name="rdt_port" default="49152"/>
   <arg name="http_port" default="18080"/>
   <arg name="speed" default="4" doc="simulated seconds per wall second (the runner's --speed)"/>
   <param name="/use_sim_time" value="true"/>
-  <!-- The F/T sensor streams on the wall clock. Under a clock `speed` times faster its samples arrive that
-       much sparser in simulated time, and any hiccup of the loaded machine lasts that much longer, so the
-       two F/T freshness limits are scaled by `speed` to keep their wall-clock meaning (50 ms of wall time).
-       Every other parameter keeps its default. -->
-  <param name="safety_supervisor/ft_timeout" value="$(eval min(0.5, 0.05 * float(speed)))"/>
-  <param name="fuzzy_controller/handle_timeout" value="$(eval 0.05 * float(speed))"/>
-  <param name="admittance_controller/handle_timeout" value="$(eval 0.05 * float(speed))"/>
+  <!-- Under a clock `speed` times faster than the wall, any hiccup of the loaded machine lasts that much
+       longer in simulated time, so the freshness limits the supervisor and the controllers judge on that clock
+       (F/T and base health) are scaled by `speed`, to keep their wall-clock meaning. Every other parameter
+       keeps its default. -->
+  <param name="safety_supervisor/ft_timeout" value="$(eval min(0.5, 0.1 * float(speed)))"/>
+  <param name="safety_supervisor/base_timeout" value="$(eval min(1.0, 0.3 * float(speed)))"/>
+  <param name="fuzzy_controller/handle_timeout" value="$(eval 0.1 * float(speed))"/>
+  <param name="admittance_controller/handle_timeout" value="$(eval 0.1 * float(speed))"/>
 
   <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor" output="screen" required="true">
     <param name="rate" value="$(arg ft_rate)"/>
     <param name="records_per_packet" value="1"/>
+    <param name="sampling" value="wrench"/>  <!-- one record per wrench of the virtual user, on its simulated time -->
     <param name="port" value="$(arg rdt_port)"/>
     <param name="http_port" value="$(arg http_port)"/>
   </node>

@@ -35,6 +35,10 @@
   <arg name="manager" default="walker_manager"/>
   <arg name="standalone" default="false" doc="true: every nodelet in a process of its own (for comparison, bench/); ranger_base stays in the manager"/>
   <arg name="base_frame" default="base_link"/>
+  <arg name="safety_ceiling" default="" doc="YAML of Safety.cfg keys: how far live reconfiguration may loosen each limit (config/safety/ceiling_example.yaml); empty: the limits at launch are the ceiling"/>
+  <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-98) of the nodelet manager (the F/T receive thread one above); 0: normal scheduling"/>
+  <arg name="manager_launch_prefix" default="" doc="launch-prefix of the nodelet manager (gdb, valgrind; the clock-step test's libfaketime)"/>
+  <arg name="realtime_prefix" value="$(find fuzzy_walker)/scripts/realtime_exec $(arg realtime_priority)"/>
 
   <!-- the walker file (for tools such as preflight) and the participant's profile: its side is the one every
        nodelet reads (profile/side) -->
@@ -47,7 +51,8 @@
   <param name="robot_description" command="xacro '$(find fuzzy_walker)/urdf/walker.urdf.xacro' walker:=$(arg walker)"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="walker_state_publisher"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
+        launch-prefix="$(eval (realtime_prefix + ' ' if int(realtime_priority) > 0 else '') + manager_launch_prefix)">
     <param name="num_worker_threads" value="2"/>
   </node>
 
@@ -59,6 +64,7 @@
     <arg name="port" value="$(arg ft_port)"/>
     <arg name="calibration_url" value="$(arg ft_calibration_url)"/>
     <arg name="mode" value="$(arg ft_mode)"/>
+    <arg name="realtime_priority" value="$(eval int(realtime_priority) + 1 if int(realtime_priority) > 0 else 0)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/ft_input.launch">
     <arg name="manager" value="$(arg manager)"/>
@@ -121,11 +127,13 @@
   <include file="$(find fuzzy_walker)/launch/safety_supervisor.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="standalone" value="$(arg standalone)"/>
+    <arg name="ceiling" value="$(arg safety_ceiling)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/ranger_base.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="interface" value="$(arg base_interface)"/>
     <arg name="can_device" value="$(arg can_device)"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
 
   <!-- what the lab watches: rviz markers, and one diagnostics tree (Sensors / Camera / Base / Control / Safety) -->

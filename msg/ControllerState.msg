@@ -11,3 +11,5 @@ float64[5] steer_strength      # aggregated strength of Sharp Right, Gentle Righ
 float64 linear_x               # [m/s] commanded
 float64 angular_z_dps          # [deg/s] commanded
 string note                    # why the command is limited or zero, empty when not
+uint8 contact                  # HandleInput CONTACT_* of the sample behind the command (RELEASED when stale)
+uint32 resets                  # how often the laws were reset (stale input or contact lost while running) since start

@@ -6,6 +6,7 @@ uint8 repetition               # 1-based
 string controller              # CC (conventional admittance) or PC (proposed fuzzy)
 string phase                   # direction of movement now: L, S or R (turn zone of the course, or straight)
 float64 push_force             # [N] forward push on the right handle
+float64 vertical_load          # [N] downward lean on it (config/sim/virtual_users.yaml lean_force)
 float64 wrist_torque           # [N m] yaw torque the wrist adds, positive = counter-clockwise
 float64 unintended_torque      # [N m] yaw torque of the one-handed push itself
 float64 handle_torque          # [N m] sum of the two, what the F/T sensor is given

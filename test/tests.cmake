@@ -25,10 +25,28 @@ catkin_add_gtest(${PROJECT_NAME}_core_test
   test/unit/wrench_tare_test.cpp
   test/unit/step_scheduler_test.cpp
   test/unit/reconfigure_guard_test.cpp
-  test/unit/rdt_client_test.cpp)
+  test/unit/rdt_client_test.cpp
+  test/unit/contact_test.cpp
+  test/unit/can_bus_test.cpp
+  test/unit/realtime_test.cpp
+  test/unit/handle_test.cpp)
 target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core ${PROJECT_NAME}_io)
 fw_warnings(${PROJECT_NAME}_core_test)
 list(APPEND FW_EXPECTED_RESULTS gtest-${PROJECT_NAME}_core_test.xml)
+
+# ThreadSanitizer on the CAN link and the Ranger driver: the io/ sources and their tests built again with
+# -fsanitize=thread; a race report aborts the run (halt_on_error, test/unit/tsan_options.cpp), so no result is
+# written and the test command counts it as failed.
+add_library(${PROJECT_NAME}_io_tsan STATIC src/io/can_bus.cpp src/io/ranger_driver.cpp src/core/ranger_protocol.cpp
+  src/core/ackermann.cpp)
+target_compile_options(${PROJECT_NAME}_io_tsan PRIVATE -fsanitize=thread -O1 -g)
+fw_warnings(${PROJECT_NAME}_io_tsan)
+catkin_add_gtest(${PROJECT_NAME}_tsan_test test/unit/main.cpp test/unit/tsan_options.cpp test/unit/can_bus_test.cpp
+  test/unit/ranger_driver_test.cpp)
+target_compile_options(${PROJECT_NAME}_tsan_test PRIVATE -fsanitize=thread -O1 -g)
+target_link_libraries(${PROJECT_NAME}_tsan_test ${PROJECT_NAME}_io_tsan -fsanitize=thread pthread)
+fw_warnings(${PROJECT_NAME}_tsan_test)
+list(APPEND FW_EXPECTED_RESULTS gtest-${PROJECT_NAME}_tsan_test.xml)
 
 # the cfg files against the core (links the generated Config classes, hence roscpp)
 catkin_add_gtest(${PROJECT_NAME}_cfg_test test/unit/main.cpp test/unit/cfg_test.cpp)
@@ -111,7 +129,7 @@ if(FW_COMPAT_EIGEN_DIR)
   endif()
   set(FW_COMPAT_OBJECTS "")
   get_directory_property(dir_incs INCLUDE_DIRECTORIES)  # they apply to the object libraries as they are
-  foreach(t ${FW_TARGETS} ${PROJECT_NAME}_core_test ${PROJECT_NAME}_cfg_test ranger_vm_probe zero_copy_test)
+  foreach(t ${FW_TARGETS} ${PROJECT_NAME}_core_test ${PROJECT_NAME}_cfg_test ${PROJECT_NAME}_tsan_test ranger_vm_probe zero_copy_test)
     get_target_property(srcs ${t} SOURCES)
     get_target_property(opts ${t} COMPILE_OPTIONS)
     get_target_property(incs ${t} INCLUDE_DIRECTORIES)

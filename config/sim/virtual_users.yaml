@@ -28,6 +28,11 @@ common:
   gait_frequency: 0.9      # [Hz] step frequency: the cyclic push that the window-60 moving average removes
   gait_amplitude: 0.15     # fraction of the push force
   ramp_time: 1.5           # [s] push build-up at the start and release at the end
+  # The hand also leans on the handle (the paper reports no vertical load; plausible values, not measured): a
+  # mean downward force with a gait oscillation in phase with the push's, so both dip together, the hardest
+  # case for the contact test (core/contact.h), which must not call a gait's dip a release.
+  lean_force: 20.0         # [N] mean downward force on the handle while walking
+  lean_gait_amplitude: 0.30  # fraction of the lean force, at gait_frequency
 users:
   1: {angle: {L: [25.97, 5.13], S: [19.64, 1.89], R: [15.04, 2.78]}, push_force: 13.4,
       anthropometrics: {shoulder_height: 1.42, upper_arm: 0.30, forearm: 0.27, shoulder_half_width: 0.18, hip_height: 0.95}}

@@ -124,16 +124,36 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
     have_ = true;
     base_ = ft_sequence;
     offset_ = received;
+    last_sensor_ = 0.0;
+    learning_ = kLearningRecords;
   }
   const double sensor_time = static_cast<int32_t>(ft_sequence - base_) / ft_rate_;
   const double offset = received - sensor_time;
-  // follow a smaller delay at once, a larger one slowly (clock drift, or a re-anchored stream)
-  offset_ = offset < offset_ ? offset : offset_ + 0.001 * (offset - offset_);
-  double stamp = sensor_time + offset_;
   if (std::fabs(offset - offset_) > 0.5) {
-    offset_ = offset;  // the sensor restarted its counter: re-anchor, the stamps may jump
-    stamp = received;
-  } else if (stamp <= last_) {
+    // the sensor restarted its counter, or the receive clock stepped (a wall clock set back or forward):
+    // re-anchor on this record; the stamps jump with it, backwards too
+    base_ = ft_sequence;
+    offset_ = received;
+    last_ = received;
+    last_sensor_ = 0.0;
+    learning_ = kLearningRecords;
+    return received;
+  }
+  if (offset < offset_) {
+    // A smaller delay: the stamps may close up by at most half the sensor time since the last record while the
+    // stream's least delay is being learnt (its first records), and by 0.1 % after that (clock drift, as for a
+    // larger delay), so a receive clock that stalls (a host clock that stops, a simulated clock delivered late)
+    // cannot pull the stamps together: they keep the sensor's spacing.
+    const double share = learning_ > 0 ? 0.5 : 0.001;
+    const double max_step = share * std::max(0.0, sensor_time - last_sensor_);
+    offset_ = std::max(offset, offset_ - max_step);
+  } else {
+    offset_ += 0.001 * (offset - offset_);  // a larger one slowly: a late packet is not a slower clock
+  }
+  if (learning_ > 0) --learning_;
+  last_sensor_ = sensor_time;
+  double stamp = sensor_time + offset_;
+  if (stamp <= last_) {
     // records read in one batch can both lower the offset and land on the same instant; keep the order
     stamp = last_ + 1e-6;
   }

@@ -34,14 +34,50 @@ std::string validate(const SafetyParams& p) {
   return std::string();
 }
 
+std::string checkCeiling(const SafetyParams& p, const SafetyParams& c) {
+  struct Bound { const char* name; const char* unit; double SafetyParams::*field; bool upper; };
+  static const Bound bounds[] = {
+      {"max_linear", "m/s", &SafetyParams::max_linear, true},
+      {"max_reverse", "m/s", &SafetyParams::max_reverse, true},
+      {"max_angular", "rad/s", &SafetyParams::max_angular, true},
+      {"degraded_max_linear", "m/s", &SafetyParams::degraded_max_linear, true},
+      {"linear_accel", "m/s^2", &SafetyParams::linear_accel, true},
+      {"linear_jerk", "m/s^3", &SafetyParams::linear_jerk, true},
+      {"angular_accel", "rad/s^2", &SafetyParams::angular_accel, true},
+      {"deadman_hold", "s", &SafetyParams::deadman_hold, true},
+      {"ft_timeout", "s", &SafetyParams::ft_timeout, true},
+      {"vision_timeout", "s", &SafetyParams::vision_timeout, true},
+      {"base_timeout", "s", &SafetyParams::base_timeout, true},
+      {"deadman_force", "N", &SafetyParams::deadman_force, false},
+      {"linear_decel", "m/s^2", &SafetyParams::linear_decel, false},
+      {"fault_linear_decel", "m/s^2", &SafetyParams::fault_linear_decel, false},
+      {"fault_angular_decel", "rad/s^2", &SafetyParams::fault_angular_decel, false},
+  };
+  constexpr double kSlack = 1e-9;  // a value equal to its ceiling, after a deg/s round trip, is within it
+  for (const Bound& b : bounds) {
+    const double v = p.*b.field, lim = c.*b.field;
+    const bool past = !std::isfinite(v) || (b.upper ? v > lim + kSlack * std::max(1.0, std::fabs(lim))
+                                                    : v < lim - kSlack * std::max(1.0, std::fabs(lim)));
+    if (past) {
+      std::ostringstream w;
+      w << b.name << " = " << v << " " << b.unit << " is " << (b.upper ? "above" : "below") << " its launch ceiling "
+        << lim << " " << b.unit;
+      return w.str();
+    }
+  }
+  return std::string();
+}
+
 const char* safetyRuleName(SafetyRule r) {
   switch (r) {
     case SafetyRule::Ok: return "ok";
+    case SafetyRule::Unconfigured: return "unconfigured";
     case SafetyRule::EStop: return "estop";
     case SafetyRule::BaseFault: return "base_fault";
     case SafetyRule::FtStale: return "ft_stale";
     case SafetyRule::FtUnhealthy: return "ft_unhealthy";
     case SafetyRule::NoHand: return "no_hand";
+    case SafetyRule::ContactDoubtful: return "contact_doubtful";
     case SafetyRule::BadCommand: return "bad_command";
     case SafetyRule::VisionDegraded: return "vision_degraded";
   }
@@ -55,6 +91,7 @@ bool SafetySupervisor::configure(const SafetyParams& p, std::string* error) {
     return false;
   }
   p_ = p;
+  configured_ = true;
   return true;
 }
 
@@ -66,7 +103,8 @@ void SafetySupervisor::reset() {
 SafetyOutput SafetySupervisor::step(const SafetyInputs& s, double dt) {
   SafetyOutput out;
   if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
-  auto fresh = [&](double t, double timeout) { return t >= 0 && s.now - t <= timeout; };
+  // fresh: seen, and no older than the timeout; an input from "after now" (a clock that went back) is not fresh
+  auto fresh = [&](double t, double timeout) { return t >= 0 && s.now - t >= 0.0 && s.now - t <= timeout; };
 
   // deadman: the push stays below the threshold for longer than the hold time
   const bool handle_fresh = fresh(s.handle_time, p_.ft_timeout) && std::isfinite(s.push_force);
@@ -79,6 +117,12 @@ SafetyOutput SafetySupervisor::step(const SafetyInputs& s, double dt) {
   double v_target = s.cmd_linear, w_target = s.cmd_angular;
   const bool cmd_ok = std::isfinite(v_target) && std::isfinite(w_target);
   const bool cmd_fresh = fresh(s.cmd_time, 2.0 * p_.ft_timeout + 0.05);
+  if (!configured_) {
+    out.rule = SafetyRule::Unconfigured;
+    out.reason = "no valid safety configuration (see the supervisor's log)";
+    v_ = a_ = w_ = 0.0;
+    return out;
+  }
   if (s.estop) {
     out.rule = SafetyRule::EStop;
     out.reason = "e-stop engaged; release explicitly";
@@ -91,12 +135,18 @@ SafetyOutput SafetySupervisor::step(const SafetyInputs& s, double dt) {
   } else if (!fresh(s.ft_healthy_time, p_.base_timeout) || !s.ft_healthy) {
     out.rule = SafetyRule::FtUnhealthy;
     out.reason = "F/T driver reports unhealthy";
+  } else if (s.contact == Contact::Released) {
+    out.rule = SafetyRule::NoHand;
+    out.reason = "hand released the handle";
   } else if (hand_absent_since_ >= 0 && s.now - hand_absent_since_ > p_.deadman_hold) {
     out.rule = SafetyRule::NoHand;
-    out.reason = "no hand on the handle";
-  } else if (!cmd_ok || !cmd_fresh) {
+    out.reason = "no push on the handle";
+  } else if (s.contact != Contact::Held) {
+    out.rule = SafetyRule::ContactDoubtful;
+    out.reason = "hand contact doubtful: stopping";
+  } else if (!cmd_ok || !cmd_fresh || s.commanders > 1) {
     out.rule = SafetyRule::BadCommand;
-    out.reason = cmd_ok ? "no fresh command" : "non-finite command";
+    out.reason = !cmd_ok ? "non-finite command" : s.commanders > 1 ? "more than one commander" : "no fresh command";
   } else if (!fresh(s.vision_time, p_.vision_timeout) || !s.vision_valid) {
     out.rule = SafetyRule::VisionDegraded;
     out.reason = "vision lost: straight ahead, reduced speed";
@@ -130,7 +180,12 @@ SafetyOutput SafetySupervisor::step(const SafetyInputs& s, double dt) {
   }
   const bool w_slowing = std::fabs(w_target) < std::fabs(w_) || w_target * w_ < 0;
   const double w_rate = (w_slowing && (fault || out.degraded)) ? p_.fault_angular_decel : p_.angular_accel;
-  w_ = toward(w_, w_target, w_rate * dt);
+  // A hand leaving the handle (doubtful, then released) ends the turn at once: the user may be falling, and a
+  // walker still turning under them swings its frame away. The base's own steering rate limits the rest.
+  const bool hand_leaving = s.contact != Contact::Held &&
+                            (out.rule == SafetyRule::ContactDoubtful || out.rule == SafetyRule::NoHand);
+  if (hand_leaving) w_ = 0.0;
+  else w_ = toward(w_, w_target, w_rate * dt);
   if (!std::isfinite(v_) || !std::isfinite(w_)) v_ = a_ = w_ = 0.0;
   out.linear = v_;
   out.angular = w_;

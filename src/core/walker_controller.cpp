@@ -58,11 +58,15 @@ ControlOutput WalkerController::step(const ControlInput& in, double dt) {
     out.note = "not configured";
     return out;
   }
-  if (!in.handle_valid || !std::isfinite(in.push_force) || !std::isfinite(in.yaw_torque)) {
+  const bool input_ok = in.handle_valid && std::isfinite(in.push_force) && std::isfinite(in.yaw_torque);
+  if (!input_ok || in.contact != Contact::Held) {
+    if (running_) ++resets_;
+    running_ = false;
     reset();  // motion resumes from rest when the handle input returns
-    out.note = "no handle input";
+    out.note = !input_ok ? "no handle input" : in.contact == Contact::Doubtful ? "hand contact doubtful" : "no hand";
     return out;
   }
+  running_ = true;
   torque_filter_.add(in.yaw_torque);
   out.torque_filtered = torque_filter_.value();
   const double v = linear_.step(in.push_force, dt);

@@ -244,6 +244,9 @@ def width(gap_below, gap_above):
     return min(gaps) / 3.0 if gaps else 1.0
 
 
+MIN_TERM_WIDTH = 0.01  # the smallest term width the FuzzyController's cfg accepts (deg or N m)
+
+
 def _three(lo, mid, hi, what, unit):
     if not all(np.isfinite([lo, mid, hi])):
         raise AnalysisError("%s: a direction has no samples (means %s); record left turns, straight walking "
@@ -251,7 +254,12 @@ def _three(lo, mid, hi, what, unit):
     if not (lo < mid < hi):
         raise AnalysisError("%s means do not separate the directions (%.2f, %.2f, %.2f %s must ascend); this "
                             "recording cannot calibrate the fuzzy terms" % (what, lo, mid, hi, unit))
-    return [(lo, width(None, mid - lo)), (mid, width(mid - lo, hi - mid)), (hi, width(hi - mid, None))]
+    terms = [(lo, width(None, mid - lo)), (mid, width(mid - lo, hi - mid)), (hi, width(hi - mid, None))]
+    if min(w for _, w in terms) < MIN_TERM_WIDTH:
+        raise AnalysisError("%s means %.3f, %.3f, %.3f %s lie too close together to separate the directions (a "
+                            "term would be narrower than the controller's smallest width, %.2f)"
+                            % (what, lo, mid, hi, unit, MIN_TERM_WIDTH))
+    return terms
 
 
 def profile_from(result):

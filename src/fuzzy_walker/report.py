@@ -151,13 +151,41 @@ def safety_fractions(msgs):
     return {k: v / total for k, v in sorted(spans.items(), key=lambda kv: -kv[1])} if total > 0 else {}
 
 
-def format_safety(fractions):
+# the rules that stop the walker (vision_degraded only slows it; ok is ok)
+STOP_RULES = ("unconfigured", "estop", "base_fault", "ft_stale", "ft_unhealthy", "no_hand", "contact_doubtful",
+              "bad_command")
+
+
+def false_stops(trials, safety_msgs):
+    """Stops while a virtual user walks: a stopping rule coming into force between the end of the push's
+    ramp-up (2 s into the trial) and the finish line, where nothing but a fault should stop the walker.
+    A list of (task, repetition, seconds into the trial, rule)."""
+    out = []
+    prev = None
+    entries = []
+    for t, m in safety_msgs:
+        if m.rule in STOP_RULES and m.rule != prev:
+            entries.append((t, m.rule))
+        prev = m.rule
+    for (task, rep), d in sorted(trials.items()):
+        start = d["stamp"][0] + 2.0
+        done = np.flatnonzero(d["progress"] >= model.Course(task).length)
+        end = d["stamp"][done[0]] if len(done) else d["stamp"][-1]
+        out += [(task, rep, round(t - d["stamp"][0], 2), rule) for t, rule in entries if start <= t <= end]
+    return out
+
+
+def format_safety(fractions, stops=None):
+    stops = stops or {}
     rows = ["**Safety.** Share of each session (standing between trials included) that each safety rule was "
-            "in force; anything but ok stops or slows the walker.", "",
-            "| User | Experiment | rules |", "|---|---|---|"]
+            "in force (anything but ok stops or slows the walker), and the stops while a user was walking "
+            "(from 2 s into a trial to the finish line), where only a fault should stop it.", "",
+            "| User | Experiment | rules | stops while walking |", "|---|---|---|---|"]
     for (user, ctrl), f in fractions.items():
-        rows.append("| %s | %s | %s |" % (user, "1 (CC)" if ctrl == "CC" else "2 (PC)",
-                                          ", ".join("%s %.1f %%" % (k, 100 * v) for k, v in f.items())))
+        s = stops.get((user, ctrl), [])
+        rows.append("| %s | %s | %s | %s |" % (
+            user, "1 (CC)" if ctrl == "CC" else "2 (PC)", ", ".join("%s %.1f %%" % (k, 100 * v) for k, v in f.items()),
+            "none" if not s else "; ".join("%s rep %d at %.1f s: %s" % x for x in s)))
     return "\n".join(rows) + "\n"
 
 

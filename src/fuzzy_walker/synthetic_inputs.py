@@ -40,6 +40,7 @@ def main():
     ft_frame = rospy.get_param("~ft_frame", "ft_sensor")
     camera_frame = rospy.get_param("~camera_frame", "zed2i_left_camera_frame")
     push = rospy.get_param("~push_force", 16.0)  # [N]
+    lean = rospy.get_param("~lean_force", 15.0)  # [N] downward on the handle: a user leans on a walker
     ft_rate = rospy.get_param("~ft_rate", 100.0)
     skeleton_rate = rospy.get_param("~skeleton_rate", 30.0)
     if scenario not in SCENARIOS or side not in ("right", "left"):
@@ -52,7 +53,7 @@ def main():
     for s, (a_term, t_term) in intent_terms(side).items():
         angle[s] = rospy.get_param("~angle_%s_center" % a_term)
         torque[s] = rospy.get_param("~torque_%s_center" % t_term)
-    # Faults for the safety tests, on synthetic/fault: none, no_hand (push 0), ft_silent (no wrench),
+    # Faults for the safety tests, on synthetic/fault: none, no_hand (the hand lets go: zero wrench), ft_silent (no wrench),
     # ft_unhealthy (the stand-in driver reports unhealthy), camera_lost (no skeleton)
     fault = {"now": "none"}
     rospy.Subscriber("synthetic/fault", String, lambda m: fault.update(now=m.data))
@@ -78,8 +79,9 @@ def main():
         w = WrenchStamped()
         w.header.stamp = rospy.Time.now()
         w.header.frame_id = ft_frame
-        if scenario != "idle":
-            w.wrench.force.x = 0.0 if fault["now"] == "no_hand" else push
+        if scenario != "idle" and fault["now"] != "no_hand":  # no_hand: the hand is off, nothing on the sensor
+            w.wrench.force.x = push
+            w.wrench.force.z = -lean
             w.wrench.torque.z = torque[scenario]
         publish(wrench_pub, w)
 

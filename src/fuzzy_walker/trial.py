@@ -108,7 +108,7 @@ class Runner:
     def __init__(self, args, out, env):
         import rospy
         import tf2_ros
-        from geometry_msgs.msg import Pose2D, Wrench
+        from geometry_msgs.msg import Pose2D, WrenchStamped
         from nav_msgs.msg import Odometry
         from rosgraph_msgs.msg import Clock
         from std_msgs.msg import Bool
@@ -118,7 +118,7 @@ class Runner:
         warnings.filterwarnings("ignore", message="The publisher should be created with an explicit keyword",
                                 category=SyntaxWarning)  # queue_size=None is meant: see below
         self.rospy, self.args, self.out, self.env = rospy, args, out, env
-        self.Clock, self.Wrench, self.Skeleton, self.SimUser = Clock, Wrench, Skeleton, SimUser
+        self.Clock, self.WrenchStamped, self.Skeleton, self.SimUser = Clock, WrenchStamped, Skeleton, SimUser
         rospy.init_node("trial_runner", disable_signals=True)
         # the virtual user and camera are synthetic sources: they never drive a real base
         from fuzzy_walker.synthetic_guard import SyntheticSourceGuard
@@ -126,7 +126,7 @@ class Runner:
         # Synchronous publishers (queue_size None): rospy's queued ones hand every message to a writer thread,
         # and that GIL hand-over, a few hundred times per simulated second, was what limited the clock rate.
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=None)
-        self.wrench_pub = rospy.Publisher("sim/ft_wrench", Wrench, queue_size=None)
+        self.wrench_pub = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=None)
         self.skel_pub = rospy.Publisher("body/skeleton_raw", Skeleton, queue_size=None)
         self.user_pub = rospy.Publisher("sim/user", SimUser, queue_size=None)
         self.pose = None
@@ -167,13 +167,20 @@ class Runner:
         elif now - target > 0.5:  # cannot keep up: run as fast as possible from here
             self.sync_wall, self.sync_sim = now, self.t
 
-    def publish_wrench(self, push, torque):
+    def publish_wrench(self, push, torque, load=0.0):
+        """The wrench on the sensor of a right hand at the grip (0, -d, 0) pushing forward, leaning down with
+        `load` and twisting: the push's lever arm is already in `torque` (model.unintended_torque); the lean's
+        gives the roll torque r x F."""
         if not self.guard.allowed():
             return
-        w = self.Wrench()
+        m = self.WrenchStamped()
+        m.header.stamp = self.rospy.Time.from_sec(self.t)  # when it was on the handle: the sensor samples it then
+        w = m.wrench
         w.force.x = push
+        w.force.z = -load
+        w.torque.x = self.cfg["handle_offset"] * load  # (0, -d, 0) x (0, 0, -load)
         w.torque.z = torque
-        self.wrench_pub.publish(w)
+        self.wrench_pub.publish(m)
 
     def camera_step(self, angle):
         if self.camera.due(self.t):
@@ -272,13 +279,14 @@ class Runner:
             dx, dy = x - x0, y - y0
             pose_c = (c * dx + s * dy, -s * dx + c * dy, model.wrap(yaw - yaw0))
             o = user.step(self.t, pose_c, DT)
-            self.publish_wrench(o["push_force"], o["handle_torque"])
+            self.publish_wrench(o["push_force"], o["handle_torque"], o["vertical_load"])
             self.camera_step(o["abduction_deg"])
             if step % 2 == 0:  # 50 Hz, the paper's recording rate
                 m = self.SimUser()
                 m.header.stamp = self.rospy.Time.from_sec(self.t)
                 m.user, m.task, m.repetition, m.controller, m.phase = user_id, task, rep, ctrl, o["phase"]
                 m.push_force, m.wrist_torque = o["push_force"], o["wrist_torque"]
+                m.vertical_load = o["vertical_load"]
                 m.unintended_torque, m.handle_torque = o["unintended_torque"], o["handle_torque"]
                 m.abduction_deg, m.desired_yaw_rate = o["abduction_deg"], o["desired_yaw_rate"]
                 m.progress, m.path_error = o["progress"], o["path_error"]
@@ -307,6 +315,7 @@ class Runner:
             if all("/trial_recorder" in subs.get(t, []) for t in TOPICS):
                 return rec
             self.advance()
+            self.publish_wrench(0.0, 0.0)  # the user stands: the sensor samples an empty handle
             self.camera_step(self.standing_angle)
             if not rec.alive():
                 break
@@ -317,6 +326,7 @@ class Runner:
         # let the last messages reach the recorder before it closes the bag
         for _ in range(int(0.5 / DT)):
             self.advance()
+            self.publish_wrench(0.0, 0.0)
         rc = rec.stop()
         wall0 = time.monotonic()  # the recorder renames NAME.bag.active when it has closed the bag
         while (os.path.exists(path + ".active") or not os.path.isfile(path)) and time.monotonic() - wall0 < 15.0:
@@ -427,7 +437,7 @@ def protocol(args, out, env, launch):
 
 def write_report(out, args, exp1, bags, raw_by_bag, incomplete):
     """raw_by_bag: the report topics already read, keyed (controller, user); other bags are read here."""
-    t3, motion, first, safety = {}, {}, {}, {}
+    t3, motion, first, safety, stops = {}, {}, {}, {}, {}
     for u in args.users:
         t3[u] = {}
         for ctrl in ("CC", "PC"):
@@ -438,6 +448,7 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete):
             raw = raw_by_bag.get((ctrl, u)) or analysis.read_bag(bags[ctrl][u], extra=REPORT_TOPICS)[1]
             safety[(u, ctrl)] = report.safety_fractions(raw["/safety/state"])
             trials = report.trials_from(raw["/sim/user"], raw["/cmd/safe"])
+            stops[(u, ctrl)] = report.false_stops(trials, raw["/safety/state"])
             for d in "LSR":
                 t3[u][(d, ctrl)] = report.table3_entry(trials, d)
             for task, m in report.motion_metrics(trials).items():
@@ -479,7 +490,7 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete):
                  "yes" if lowered else "no: " + ", ".join(
                      ["user %s %s" % (u, d) for u, d, v in verdict if not v] +
                      ["user %s not compared (see below)" % u for u in uncompared])),
-             "", report.format_motion(motion), report.format_safety(safety), "## Figures", ""]
+             "", report.format_motion(motion), report.format_safety(safety, stops), "## Figures", ""]
     lines += ["![%s](%s)" % (f, f) for f in figures]
     if incomplete:
         lines += ["", "## Not completed", "",
@@ -495,7 +506,9 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete):
                "table2": {u: {k: exp1[u]["table2"][k]["mean"] for k in ("SL", "SR")} for u in exp1},
                "table3": {u: {"%s-%s" % k: v for k, v in t3[u].items()} for u in t3},
                "motion": {"%s-%s" % k: v for k, v in motion.items()},
-               "safety": {"%s-%s" % k: v for k, v in safety.items()}}
+               "safety": {"%s-%s" % k: v for k, v in safety.items()},
+               "false_stops": {"%s-%s" % k: v for k, v in stops.items()},
+               "false_stop_count": sum(len(v) for v in stops.values())}
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1, default=float)
     return text

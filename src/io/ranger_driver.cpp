@@ -16,10 +16,37 @@ void RangerDriver::setCommand(double v, double omega, double now) {
   if (!cmd_valid_) {
     ++st_.rejected_commands;
     cmd_v_ = cmd_w_ = 0.0;
-    return;
+  } else {
+    cmd_v_ = v;
+    cmd_w_ = omega;
   }
-  cmd_v_ = v;
-  cmd_w_ = omega;
+  const bool ends_motion = last_sent_moving_ && cmd_v_ == 0.0 && cmd_w_ == 0.0;
+  const bool ends_turn = last_sent_turning_ && cmd_w_ == 0.0;
+  if (!ends_motion && !ends_turn) return;
+  AckermannCommand cmd;  // zero; straight ahead at the commanded speed if only the turn ended
+  if (!ends_motion && inhibited_.empty() && now >= hold_until_) {
+    cmd = toDoubleAckermann(cmd_v_, 0.0, config_.geometry, config_.spot_turn, config_.spin_bytes);
+    if (!modeOk(cmd.mode)) cmd = AckermannCommand();
+  }
+  sendMotion(cmd);
+  ++st_.immediate_stops;
+}
+
+bool RangerDriver::modeOk(uint8_t mode) const {
+  return mode_known_ ? st_.feedback.mode.motion_mode == mode && !st_.feedback.mode.changing
+                     : !config_.require_mode_feedback && mode == ranger::MODE_DUAL_ACKERMANN;
+}
+
+void RangerDriver::sendMotion(const AckermannCommand& cmd) {
+  CanFrame f;
+  encodeMotionCommand(cmd.frame, &f);  // finite by construction
+  if (bus_.send(f)) {
+    ++st_.frames_sent;
+    last_sent_turning_ = cmd.frame.angular != 0.0 || cmd.frame.steering != 0.0;
+    last_sent_moving_ = last_sent_turning_ || cmd.frame.linear != 0.0 || cmd.frame.lateral != 0.0;
+  } else {
+    ++st_.send_failures;
+  }
 }
 
 bool RangerDriver::stopped() const {
@@ -47,9 +74,7 @@ void RangerDriver::tick(double now) {
     ++st_.zero_frames_timeout;
   }
   // Change the motion mode only at rest; until the base confirms it, command zero.
-  const bool mode_ok = mode_known_ ? st_.feedback.mode.motion_mode == cmd.mode && !st_.feedback.mode.changing
-                                   : !config_.require_mode_feedback && cmd.mode == ranger::MODE_DUAL_ACKERMANN;
-  if (!mode_ok) {
+  if (!modeOk(cmd.mode)) {
     const uint8_t wanted = cmd.mode;
     if (stopped() && now - last_mode_cmd_ >= config_.reenable_period) {
       bus_.send(encodeMotionMode(wanted));
@@ -57,10 +82,7 @@ void RangerDriver::tick(double now) {
     }
     cmd = AckermannCommand();
   }
-  CanFrame f;
-  encodeMotionCommand(cmd.frame, &f);  // finite by construction
-  if (bus_.send(f)) ++st_.frames_sent;
-  else ++st_.send_failures;
+  sendMotion(cmd);
 }
 
 void RangerDriver::onFrame(const CanFrame& frame, double now) {

@@ -35,7 +35,7 @@ class AbductionEstimatorNodelet : public nodelet::Nodelet {
       config_ = c;
       if (filter_.window() != static_cast<std::size_t>(c.window)) filter_.setWindow(static_cast<std::size_t>(c.window));
     });
-    sub_ = nh.subscribe("body/skeleton", 5, &AbductionEstimatorNodelet::skeletonCb, this);
+    sub_ = nh.subscribe("body/skeleton", 5, &AbductionEstimatorNodelet::skeletonCb, this, ros::TransportHints().tcpNoDelay());
     // the Camera entry of the walker's diagnostics: is the working side's shoulder, elbow and hip seen?
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("camera");

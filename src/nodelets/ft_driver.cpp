@@ -20,6 +20,8 @@
 #include "fuzzy_walker/core/wrench_tare.h"
 #include "fuzzy_walker/io/netft_calibration.h"
 #include "fuzzy_walker/io/rdt_client.h"
+#include "fuzzy_walker/io/realtime.h"
+#include "fuzzy_walker/ros/guard_clock.h"
 
 namespace fuzzy_walker {
 
@@ -47,8 +49,9 @@ class FtDriverNodelet : public nodelet::Nodelet {
     pnh.param("counts_per_torque", cal_.counts_per_torque, 0.0);
     pnh.param<std::string>("frame_id", frame_id_, "ft_sensor");
     pnh.param("decimation", decimation_, 1);
-    pnh.param("timeout", timeout_, 0.05);
+    pnh.param("timeout", timeout_, 0.1);  // [s] silence this long is unhealthy: a few packets, not a stall of this host
     pnh.param("ft_rate", ft_rate_, 7812.0);
+    pnh.param("realtime_priority", realtime_priority_, 0);  // SCHED_FIFO of the receive thread; 0: normal
     pnh.param("tare_samples", tare_samples_, 100);
     pnh.param("rcvbuf", rcvbuf_, 4 << 20);
     if ((mode != "realtime" && mode != "buffered") || (tare_mode != "software" && tare_mode != "host") ||
@@ -72,8 +75,8 @@ class FtDriverNodelet : public nodelet::Nodelet {
     updater_->add("ft_sensor", this, &FtDriverNodelet::diagnose);
     running_ = true;
     rx_ = std::thread(&FtDriverNodelet::receiveLoop, this);  // calibration fetch and streaming never block onInit
-    health_timer_ = nh.createWallTimer(ros::WallDuration(0.005), &FtDriverNodelet::healthTick, this);
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { updater_->update(); });
+    health_timer_ = nh.createSteadyTimer(ros::WallDuration(0.005), &FtDriverNodelet::healthTick, this);
+    diag_timer_ = nh.createSteadyTimer(ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->update(); });
   }
 
   bool openSocket() {
@@ -87,9 +90,17 @@ class FtDriverNodelet : public nodelet::Nodelet {
 
   bool sendCommand(uint16_t command) { return client_.send(command); }
 
-  static double wallNow() { return ros::WallTime::now().toSec(); }
+  // Silence is judged on the monotonic clock (a wall-clock step must not make a silent sensor look alive); the
+  // stamps of the records are ROS time (the wall clock on the walker), placed on the sensor's sample clock.
+  static double monoNow() { return steadySeconds(); }
+  static double wallNow() { return ros::Time::now().toSec(); }
 
   void receiveLoop() {
+    if (realtime_priority_ > 0) {
+      std::string why;
+      if (io::setRealtimePriority(realtime_priority_, &why)) NODELET_INFO("ft_driver: receive thread at %s", io::currentScheduling().c_str());
+      else NODELET_WARN("ft_driver: receive thread stays at normal priority: %s", why.c_str());
+    }
     if (cal_.counts_per_force <= 0 || cal_.counts_per_torque <= 0) {
       std::string error;
       io::NetFtCalibration fetched;
@@ -109,7 +120,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
     std::vector<rdt::Record> records;
     double last_start = -1e9;
     while (running_) {
-      const double now = wallNow();
+      const double now = monoNow();
       // (re)start streaming: at start-up and whenever the sensor went silent (power cycle, cable)
       if (now - last_record_.load() > timeout_ * 4 && now - last_start > 0.5) {
         client_.send(start_command_);
@@ -118,13 +129,14 @@ class FtDriverNodelet : public nodelet::Nodelet {
       records.clear();
       unsigned long malformed = 0;
       if (client_.receive(20, &records, &malformed) == 0) continue;
-      const double received = wallNow();
+      const double received = wallNow(), arrived = monoNow();
       malformed_ += malformed;
-      for (const rdt::Record& r : records) handle(r, received);
+      for (const rdt::Record& r : records) handle(r, received, arrived);
     }
   }
 
-  void handle(const rdt::Record& r, double received) {
+  // received: ROS time (for the stamp); arrived: the monotonic clock (for the silence watchdog)
+  void handle(const rdt::Record& r, double received, double arrived) {
     uint32_t lost = 0;
     rdt::SequenceTracker::Kind kind;
     {
@@ -134,7 +146,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
     if (kind == rdt::SequenceTracker::Kind::Duplicate || kind == rdt::SequenceTracker::Kind::Late) return;
     if (kind == rdt::SequenceTracker::Kind::First && r.rdt_sequence == 1) clock_.restart();
     status_ = r.status;
-    last_record_ = received;
+    last_record_ = arrived;
     ++records_;
     const rdt::Wrench w = rdt::scale(r, cal_.counts_per_force, cal_.counts_per_torque);
     core::Wrench6 v;
@@ -142,9 +154,9 @@ class FtDriverNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> lock(tare_mutex_);  // the tare service runs on another thread
       if (!tare_.apply({w.force[0], w.force[1], w.force[2], w.torque[0], w.torque[1], w.torque[2]}, &v)) return;
     }
-    // Under a simulated clock the sensor's sample clock (wall time) and ROS time run at different rates, so the
-    // record is stamped with the ROS time of its arrival instead.
-    const ros::Time stamp = ros::Time::isSimTime() ? ros::Time::now() : ros::Time(clock_.stamp(r.ft_sequence, received));
+    // On the sensor's sample clock, also under a simulated clock: a simulated sensor then counts its samples on
+    // that clock (sim_ft_sensor ~sampling wrench), so its records keep their spacing however late they arrive.
+    const ros::Time stamp(clock_.stamp(r.ft_sequence, received));
     if (rdt::statusIsError(r.status) || ++decimation_count_ % decimation_ != 0) return;  // never publish suspect data
     geometry_msgs::WrenchStamped::Ptr m(new geometry_msgs::WrenchStamped);
     m->header.stamp = stamp;
@@ -172,8 +184,8 @@ class FtDriverNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  void healthTick(const ros::WallTimerEvent&) {
-    const double silence = wallNow() - last_record_.load();
+  void healthTick(const ros::SteadyTimerEvent&) {
+    const double silence = monoNow() - last_record_.load();
     const bool healthy = calibrated_ && silence <= timeout_ && !rdt::statusIsError(status_.load());
     // The heartbeat period is in ROS time, the clock the safety supervisor judges freshness by: under a
     // simulated clock running faster than the wall, a wall-time heartbeat would look stale.
@@ -193,7 +205,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& d) {
-    const double now = wallNow();
+    const double now = monoNow();
     const uint32_t status = status_.load();
     const double since = now - last_record_.load();
     const unsigned long records = records_.load();
@@ -223,8 +235,8 @@ class FtDriverNodelet : public nodelet::Nodelet {
   }
 
   std::string address_, calibration_url_, frame_id_;
-  int port_{rdt::kPort}, decimation_{1}, tare_samples_{100}, rcvbuf_{4 << 20};
-  double timeout_{0.05}, ft_rate_{7812.0};
+  int port_{rdt::kPort}, decimation_{1}, tare_samples_{100}, rcvbuf_{4 << 20}, realtime_priority_{0};
+  double timeout_{0.1}, ft_rate_{7812.0};
   uint16_t start_command_{rdt::kStartRealtime};
   bool software_tare_{true};
   io::NetFtCalibration cal_;
@@ -245,7 +257,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
   ros::Publisher pub_, healthy_pub_;
   ros::ServiceServer tare_srv_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
-  ros::WallTimer health_timer_, diag_timer_;
+  ros::SteadyTimer health_timer_, diag_timer_;
 };
 
 }  // namespace fuzzy_walker

@@ -1,4 +1,7 @@
-// F/T input: tares the handle wrench and derives the two quantities the controllers use.
+// F/T input: the handle quantities from the raw wrench, one sample at a time (core::HandleModel): the tare, the
+// walker frame, the push, the vertical load, the sensor's yaw torque, the working hand's grip torque and the
+// contact state.
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -7,12 +10,17 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <Eigen/Geometry>
+#include <boost/thread/recursive_mutex.hpp>
 #include <cmath>
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "fuzzy_walker/HandleConfig.h"
 #include "fuzzy_walker/HandleInput.h"
-#include "fuzzy_walker/core/wrench_tare.h"
+#include "fuzzy_walker/core/handle.h"
+#include "fuzzy_walker/core/reconfigure_guard.h"
+#include "fuzzy_walker/ros/guard_clock.h"
+#include "fuzzy_walker/ros/working_side.h"
 
 namespace fuzzy_walker {
 
@@ -23,93 +31,145 @@ class FtInputNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     pnh.param("tare_samples", tare_samples_, 50);
-    std::string force_axis, torque_axis;
+    std::string force_axis, torque_axis, why;
     pnh.param<std::string>("force_axis", force_axis, "x");
     pnh.param<std::string>("torque_axis", torque_axis, "z");
-    pnh.param("force_sign", force_sign_, 1.0);
-    pnh.param("torque_sign", torque_sign_, 1.0);
-    force_index_ = axisIndex(force_axis);
-    torque_index_ = axisIndex(torque_axis);
-    if (force_index_ < 0 || torque_index_ < 0 || std::fabs(std::fabs(force_sign_) - 1.0) > 1e-9 ||
-        std::fabs(std::fabs(torque_sign_) - 1.0) > 1e-9 || tare_samples_ < 1) {
-      NODELET_FATAL("ft_input: force_axis/torque_axis must be x, y or z, signs +1 or -1, tare_samples >= 1; "
-                    "not starting (no handle input, so the controllers command zero)");
+    pnh.param("force_sign", geometry_.force_sign, 1.0);
+    pnh.param("torque_sign", geometry_.torque_sign, 1.0);
+    geometry_.force_axis = axisIndex(force_axis);
+    geometry_.torque_axis = axisIndex(torque_axis);
+    if (!model_.configure(geometry_, &why) || tare_samples_ < 1) {
+      NODELET_FATAL("ft_input: force_axis/torque_axis must be x, y or z, signs +1 or -1, tare_samples >= 1 (%s); "
+                    "not starting (no handle input, so the controllers command zero)", why.c_str());
       return;
     }
-    tare_.setSamples(static_cast<std::size_t>(tare_samples_));
+    if (!readWorkingSide(nh, &side_, &why)) {
+      NODELET_FATAL("ft_input: %s; not starting (the grip torque needs the working hand's grip)", why.c_str());
+      return;
+    }
+    grip_frame_ = std::string(core::sideName(side_)) + "_grip";
+    pnh.param<std::string>("grip_frame", grip_frame_, grip_frame_);
+    model_.tare().setSamples(static_cast<std::size_t>(tare_samples_));
     tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
     tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_);
     wrench_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("ft/wrench", 10);
     handle_pub_ = nh.advertise<HandleInput>("ft/handle", 10);
     tare_srv_ = nh.advertiseService("ft/tare", &FtInputNodelet::tare, this);
+    server_ = std::make_shared<dynamic_reconfigure::Server<HandleConfig>>(config_mutex_, pnh);
+    server_->setCallback([this](HandleConfig& c, uint32_t) { reconfigure(c); });
     sub_ = nh.subscribe("ft/raw", 50, &FtInputNodelet::wrenchCb, this, ros::TransportHints().tcpNoDelay());
   }
 
   static int axisIndex(const std::string& a) { return a == "x" ? 0 : a == "y" ? 1 : a == "z" ? 2 : -1; }
 
+  void reconfigure(HandleConfig& c) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    std::string why;
+    auto apply = [this](const HandleConfig& x, std::string* w) {
+      core::ContactParams p;
+      p.load_weight = x.contact_load_weight;
+      p.hold_effort = x.contact_hold_effort;
+      p.doubt_effort = x.contact_doubt_effort;
+      p.drop_rate = x.contact_drop_rate;
+      p.rate_window = x.contact_rate_window;
+      p.release_time = x.contact_release_time;
+      p.hold_time = x.contact_hold_time;
+      return model_.contact().configure(p, w);
+    };
+    if (!guard_.update(c, apply, &why))
+      NODELET_ERROR("ft_input: contact parameters refused, the ones in force stay: %s", why.c_str());
+  }
+
+  // The sensor's mount and the grip are static (the walker's URDF): looked up once, handle input withheld until
+  // both exist.
+  bool haveGeometry(const std::string& sensor_frame) {
+    if (have_geometry_) return true;
+    try {
+      const auto to_base = tf_buffer_->lookupTransform(base_frame_, sensor_frame, ros::Time(0));
+      const auto grip = tf_buffer_->lookupTransform(sensor_frame, grip_frame_, ros::Time(0));
+      geometry_.rotation = Eigen::Quaterniond(to_base.transform.rotation.w, to_base.transform.rotation.x,
+                                              to_base.transform.rotation.y, to_base.transform.rotation.z)
+                               .normalized()
+                               .toRotationMatrix();
+      geometry_.grip = Eigen::Vector3d(grip.transform.translation.x, grip.transform.translation.y,
+                                       grip.transform.translation.z);
+    } catch (const tf2::TransformException& e) {
+      NODELET_WARN_THROTTLE(1.0, "ft_input: no transform %s <- %s <- %s yet (%s); handle input withheld",
+                            base_frame_.c_str(), sensor_frame.c_str(), grip_frame_.c_str(), e.what());
+      return false;
+    }
+    std::string why;
+    if (!model_.configure(geometry_, &why)) {
+      NODELET_ERROR_THROTTLE(5.0, "ft_input: the sensor's mount is unusable (%s); handle input withheld", why.c_str());
+      return false;
+    }
+    NODELET_INFO("ft_input: %s grip at (%.3f, %.3f, %.3f) m in %s", core::sideName(side_), geometry_.grip.x(),
+                 geometry_.grip.y(), geometry_.grip.z(), sensor_frame.c_str());
+    have_geometry_ = true;
+    return true;
+  }
+
   void wrenchCb(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const auto& mf = msg->wrench.force;
     const auto& mt = msg->wrench.torque;
-    core::Wrench6 v;
-    if (!tare_.apply({mf.x, mf.y, mf.z, mt.x, mt.y, mt.z}, &v)) {
+    const bool geometry = haveGeometry(msg->header.frame_id);
+    core::Wrench6 tared;
+    core::HandleSample h;
+    // The contact test measures how fast the effort falls on the samples' own stamps (the sensor's time,
+    // core::SampleClock), which stay evenly spaced when records arrive in bursts of a packet; arrival times would
+    // not. It is not a watchdog: the freshness checks downstream run on the guard clock.
+    const double t = msg->header.stamp.isZero() ? guardNow() : msg->header.stamp.toSec();
+    if (!model_.update({mf.x, mf.y, mf.z, mt.x, mt.y, mt.z}, t, &tared, &h)) {
       ++rejected_;
       NODELET_WARN_THROTTLE(1.0, "ft_input: dropped %lu wrench samples with NaN/Inf", rejected_);
       return;
     }
-    const Eigen::Map<const Eigen::Matrix<double, 6, 1>> tared(v.data());
-
     geometry_msgs::WrenchStamped::Ptr out(new geometry_msgs::WrenchStamped);
     out->header = msg->header;
-    out->wrench.force.x = tared(0);
-    out->wrench.force.y = tared(1);
-    out->wrench.force.z = tared(2);
-    out->wrench.torque.x = tared(3);
-    out->wrench.torque.y = tared(4);
-    out->wrench.torque.z = tared(5);
+    out->wrench.force.x = tared[0];
+    out->wrench.force.y = tared[1];
+    out->wrench.force.z = tared[2];
+    out->wrench.torque.x = tared[3];
+    out->wrench.torque.y = tared[4];
+    out->wrench.torque.z = tared[5];
     wrench_pub_.publish(geometry_msgs::WrenchStamped::ConstPtr(out));
-
-    // The handle quantities are read in the walker frame; the sensor mount is static, so look it up once.
-    if (!have_rotation_) {
-      try {
-        const geometry_msgs::TransformStamped t = tf_buffer_->lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0));
-        rotation_ = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x, t.transform.rotation.y,
-                                       t.transform.rotation.z).normalized().toRotationMatrix();
-        have_rotation_ = true;
-      } catch (const tf2::TransformException& e) {
-        NODELET_WARN_THROTTLE(1.0, "ft_input: no transform %s <- %s yet (%s); handle input withheld", base_frame_.c_str(),
-                              msg->header.frame_id.c_str(), e.what());
-        return;
-      }
-    }
-    const Eigen::Vector3d f = rotation_ * tared.head<3>(), t = rotation_ * tared.tail<3>();
-    HandleInput::Ptr h(new HandleInput);
-    h->header = msg->header;
-    h->push_force = force_sign_ * f(force_index_);
-    h->yaw_torque = torque_sign_ * t(torque_index_);
-    handle_pub_.publish(HandleInput::ConstPtr(h));
+    if (!geometry) return;
+    HandleInput::Ptr m(new HandleInput);
+    m->header = msg->header;
+    m->push_force = h.push;
+    m->vertical_load = h.vertical_load;
+    m->yaw_torque = h.yaw_torque;
+    m->grip_torque = h.grip_torque;
+    m->contact = static_cast<uint8_t>(h.contact);
+    m->effort = h.effort;
+    handle_pub_.publish(HandleInput::ConstPtr(m));
   }
 
   // The bias is the mean of the latest samples, so the call returns at once (it runs on the same queue as the data).
   bool tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
     std::string why;
-    res.success = tare_.tare(&why);
-    res.message = res.success ? "bias set from " + std::to_string(tare_.samples()) + " samples" : why;
+    res.success = model_.tare().tare(&why);
+    res.message = res.success ? "bias set from " + std::to_string(model_.tare().samples()) + " samples" : why;
     if (res.success) {
-      const core::Wrench6& b = tare_.bias();
+      const core::Wrench6& b = model_.tare().bias();
       NODELET_INFO("ft_input: tared (force %.2f %.2f %.2f N, torque %.3f %.3f %.3f N m)", b[0], b[1], b[2], b[3], b[4], b[5]);
     }
     return true;
   }
 
-  std::string base_frame_;
+  std::string base_frame_, grip_frame_;
   int tare_samples_{50};
-  int force_index_{0}, torque_index_{2};
-  double force_sign_{1.0}, torque_sign_{1.0};
+  core::Side side_{core::Side::Right};
+  core::HandleGeometry geometry_;
+  core::HandleModel model_;
+  bool have_geometry_{false};
+  boost::recursive_mutex config_mutex_;
+  core::ReconfigureGuard<HandleConfig> guard_{HandleConfig::__getDefault__()};
+  std::shared_ptr<dynamic_reconfigure::Server<HandleConfig>> server_;
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::shared_ptr<tf2_ros::TransformListener> tf_listener_;
-  bool have_rotation_{false};
-  Eigen::Matrix3d rotation_{Eigen::Matrix3d::Identity()};
-  core::WrenchTare tare_;  // the service and the data share the nodelet's queue: no lock needed
   unsigned long rejected_{0};
   ros::Publisher wrench_pub_, handle_pub_;
   ros::ServiceServer tare_srv_;

@@ -27,7 +27,8 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
     }
     NODELET_INFO("fuzzy_controller: %s working arm%s", core::sideName(side_),
                  side_ == core::Side::Left ? " (rule table mirrored)" : "");
-    abduction_sub_ = getNodeHandle().subscribe("intent/abduction", 5, &FuzzyControllerNodelet::abductionCb, this);
+    abduction_sub_ = getNodeHandle().subscribe("intent/abduction", 5, &FuzzyControllerNodelet::abductionCb, this,
+                                                ros::TransportHints().tcpNoDelay());
     start();
   }
 
@@ -50,11 +51,12 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
   void abductionCb(const Abduction::ConstPtr& msg) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);  // the step reads it from the F/T callback
     abduction_ = msg;
-    abduction_received_ = ros::Time::now();
+    abduction_received_ = guardNow();
   }
 
-  void complete(core::ControlInput* in, const ros::Time& now) override {
-    in->angle_valid = abduction_ && abduction_->valid && (now - abduction_received_).toSec() <= abduction_timeout_;
+  void complete(core::ControlInput* in, double now) override {
+    const double age = now - abduction_received_;
+    in->angle_valid = abduction_ && abduction_->valid && age >= 0.0 && age <= abduction_timeout_;
     if (in->angle_valid) in->angle_deg = abduction_->angle_deg;
   }
 
@@ -64,7 +66,7 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
   core::Side side_{core::Side::Right};
   double abduction_timeout_{0.2};
   Abduction::ConstPtr abduction_;
-  ros::Time abduction_received_;
+  double abduction_received_{0.0};
   ros::Subscriber abduction_sub_;
 };
 

@@ -35,7 +35,7 @@ class KeypointInputNodelet : public nodelet::Nodelet {
     tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
     tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_);
     pub_ = nh.advertise<Skeleton>("body/skeleton", 5);
-    sub_ = nh.subscribe("body/skeleton_raw", 5, &KeypointInputNodelet::skeletonCb, this);
+    sub_ = nh.subscribe("body/skeleton_raw", 5, &KeypointInputNodelet::skeletonCb, this, ros::TransportHints().tcpNoDelay());
   }
 
   bool usable(const Keypoint3D& k) const {

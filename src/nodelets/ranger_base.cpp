@@ -25,6 +25,8 @@
 #include "fuzzy_walker/core/ackermann.h"
 #include "fuzzy_walker/io/can_bus.h"
 #include "fuzzy_walker/io/ranger_driver.h"
+#include "fuzzy_walker/io/realtime.h"
+#include "fuzzy_walker/ros/guard_clock.h"
 
 namespace fuzzy_walker {
 
@@ -58,6 +60,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("rate", rate_, 50.0);
     pnh.param("reconnect_period", reconnect_period_, 1.0);
     pnh.param("publish_tf", publish_tf_, false);
+    pnh.param("realtime_priority", realtime_priority_, 0);  // SCHED_FIFO of the receive thread; 0: normal
     pnh.param<std::string>("odom_frame", odom_frame_, "odom");
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     const bool ok = (transport == "socketcan" || transport == "inproc") && (spot == "hold" || spot == "spin") &&
@@ -100,11 +103,13 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     cmd_sub_ = nh.subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     running_ = true;
     rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &RangerBaseNodelet::tick, this);
-    slow_timer_ = nh.createTimer(ros::Duration(0.1), &RangerBaseNodelet::slowTick, this);
+    timer_.start(nh, 1.0 / rate_, [this] { tick(); });
+    slow_timer_.start(nh, 0.1, [this] { slowTick(); });
   }
 
-  static double now() { return ros::WallTime::now().toSec(); }  // the driver's clock: monotonic enough, not sim time
+  // The driver's clock, for its command watchdog, feedback freshness and re-enable timing: monotonic always, so
+  // a wall-clock step never makes a stale command fresh; CAN timing is physical, even under a simulated clock.
+  static double now() { return steadySeconds(); }
 
   void cmdCb(const geometry_msgs::TwistStamped::ConstPtr& msg) {
     const double v = msg->twist.linear.x, w = msg->twist.angular.z;
@@ -139,6 +144,11 @@ class RangerBaseNodelet : public nodelet::Nodelet {
 
   // Opens the link, reads frames, and reopens after bus-off or interface down without restarting the manager.
   void receiveLoop() {
+    if (realtime_priority_ > 0) {
+      std::string why;
+      if (io::setRealtimePriority(realtime_priority_, &why)) NODELET_INFO("ranger_base: receive thread at %s", io::currentScheduling().c_str());
+      else NODELET_WARN("ranger_base: receive thread stays at normal priority: %s", why.c_str());
+    }
     core::CanFrame f;
     while (running_) {
       if (!bus_->isOpen()) {
@@ -170,12 +180,16 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     }
   }
 
-  void tick(const ros::TimerEvent& e) {
-    driver_->tick(now());
+  void tick() {
+    const double t = now();
+    driver_->tick(t);
     publishTiming();
-    const io::RangerStatus s = driver_->status(now());
+    const io::RangerStatus s = driver_->status(t);
     publishHealth(s);
-    double dt = (e.current_real - e.last_real).toSec();
+    // odometry integrates the time the graph runs on (simulated in a trial), the CAN timing above is physical
+    const double t_odom = guardNow();
+    double dt = last_tick_ > 0 ? t_odom - last_tick_ : 1.0 / rate_;
+    last_tick_ = t_odom;
     if (!(dt > 0.0) || dt > 0.1) dt = 1.0 / rate_;
     if (s.feedback_fresh) odom_.update(s.feedback.motion, s.feedback.mode.motion_mode, dt, cfg_.geometry);
     nav_msgs::Odometry::Ptr o(new nav_msgs::Odometry);
@@ -200,7 +214,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     odom_pub_.publish(nav_msgs::Odometry::ConstPtr(o));
   }
 
-  void slowTick(const ros::TimerEvent&) {
+  void slowTick() {
     const io::RangerStatus s = driver_->status(now());
     if (s.feedback_fresh) {
       sensor_msgs::BatteryState::Ptr b(new sensor_msgs::BatteryState);
@@ -271,6 +285,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   bool publish_tf_{false};
   core::Odometry2D odom_;
   std::atomic<bool> running_{false};
+  int realtime_priority_{0};
   std::thread rx_;
   ros::Publisher odom_pub_, battery_pub_, healthy_pub_, timing_pub_;
   std::mutex timing_mutex_;
@@ -279,7 +294,8 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   bool cmd_new_{false}, publish_timing_{false};
   ros::Subscriber cmd_sub_, synthetic_sub_;
   ros::Publisher interface_pub_;
-  ros::Timer timer_, slow_timer_;
+  GuardTimer timer_, slow_timer_;
+  double last_tick_{0.0};
   tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   bool have_healthy_{false}, last_healthy_{false};

@@ -1,6 +1,7 @@
 // Safety supervisor: owns the final command between the controllers and the base. Stops on a stale or
-// unhealthy F/T input, no hand on the handle, a base fault, a bad command or the e-stop; drives straight and
-// slow when vision is lost; limits speed, acceleration and jerk.
+// unhealthy F/T input, no hand on the handle or a doubtful contact, a base fault, a bad command (including a
+// second commander on cmd/vel) or the e-stop; drives straight and slow when vision is lost; limits speed,
+// acceleration and jerk, within a ceiling fixed at launch.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -11,8 +12,10 @@
 
 #include <boost/thread/recursive_mutex.hpp>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <pluginlib/class_list_macros.hpp>
+#include <sstream>
 
 #include "fuzzy_walker/Abduction.h"
 #include "fuzzy_walker/HandleInput.h"
@@ -21,6 +24,8 @@
 #include "fuzzy_walker/core/reconfigure_guard.h"
 #include "fuzzy_walker/core/safety.h"
 #include "fuzzy_walker/core/step_scheduler.h"
+#include "fuzzy_walker/ros/conversions.h"
+#include "fuzzy_walker/ros/guard_clock.h"
 
 namespace fuzzy_walker {
 
@@ -32,36 +37,38 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     pnh.param("rate", rate_, 50.0);
     pnh.param("require_base", in_.require_base, true);
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    pnh.param("allow_multiple_commanders", allow_multiple_commanders_, false);
     if (!(rate_ >= 20.0 && rate_ <= 500.0)) {
       NODELET_FATAL("safety_supervisor: rate must be 20-500 Hz; not starting, so nothing reaches cmd/safe");
       return;
     }
+    if (!readCeiling(pnh)) return;
     scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::EverySample));
     cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd/safe", 10);
     state_pub_ = nh.advertise<SafetyState>("safety/state", 10, true);
     server_ = std::make_shared<dynamic_reconfigure::Server<SafetyConfig>>(config_mutex_, pnh);
     server_->setCallback([this](SafetyConfig& c, uint32_t) { reconfigure(c); });
-    subs_.push_back(nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay()));
+    cmd_sub_ = nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     subs_.push_back(nh.subscribe("ft/handle", 20, &SafetySupervisorNodelet::handleCb, this, ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<std_msgs::Bool>("ft/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
       boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.ft_healthy = m->data;
       in_.ft_healthy_time = now();
-    }));
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<std_msgs::Bool>("base/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
       boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.base_healthy = m->data;
       in_.base_time = now();
-    }));
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<Abduction>("intent/abduction", 5, [this](const Abduction::ConstPtr& m) {
       boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.vision_valid = m->valid;
       in_.vision_time = now();
-    }));
-    subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this));
+    }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+    subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this, ros::TransportHints().tcpNoDelay()));
     engage_srv_ = nh.advertiseService("safety/engage_estop", &SafetySupervisorNodelet::engage, this);
     release_srv_ = nh.advertiseService("safety/release_estop", &SafetySupervisorNodelet::release, this);
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &SafetySupervisorNodelet::tick, this);
+    timer_.start(nh, 1.0 / rate_, [this] { tick(); });
     // the Safety entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("safety");
@@ -74,15 +81,36 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     using diagnostic_msgs::DiagnosticStatus;
     const std::string rule = core::safetyRuleName(last_rule_);
     if (last_rule_ == core::SafetyRule::Ok) d.summary(DiagnosticStatus::OK, "ok");
+    else if (last_rule_ == core::SafetyRule::ContactDoubtful) d.summary(DiagnosticStatus::OK, "hand contact doubtful: stopping");
     else if (last_rule_ == core::SafetyRule::NoHand) d.summary(DiagnosticStatus::OK, "no hand on the handle: standing still");
     else if (last_rule_ == core::SafetyRule::VisionDegraded) d.summary(DiagnosticStatus::WARN, rule + ": " + last_reason_);
     else d.summary(DiagnosticStatus::ERROR, rule + ": " + last_reason_);
     d.add("rule", rule);
     d.add("reason", last_reason_);
     d.add("estop", in_.estop);
+    d.add("commanders", in_.commanders);
   }
 
-  static double now() { return ros::Time::now().toSec(); }
+  // The launch ceiling (core::checkCeiling): ~ceiling/<cfg key> for any Safety.cfg key, read once here; a key
+  // not given is capped at its value at launch. A ceiling outside the cfg's range, or launch values already
+  // past it, is a launch error: the supervisor commands zero until a set within the ceiling is accepted.
+  bool readCeiling(ros::NodeHandle& pnh) {
+    SafetyConfig launch = SafetyConfig::__getDefault__();
+    launch.__fromServer__(pnh);
+    SafetyConfig ceiling = launch;
+    ceiling.__fromServer__(ros::NodeHandle(pnh, "ceiling"));
+    const std::string bad = core::validate(params(ceiling));
+    if (!bad.empty()) {
+      NODELET_FATAL("safety_supervisor: ~ceiling is not a usable set (%s); not starting, so nothing reaches cmd/safe",
+                    bad.c_str());
+      return false;
+    }
+    ceiling_ = params(ceiling);
+    return true;
+  }
+
+  // every freshness judgement is on the guard clock (monotonic on the walker, ROS time in a simulation)
+  static double now() { return guardNow(); }
 
   static constexpr double kDeg = M_PI / 180.0;  // Safety.cfg gives turn rates in deg/s, the core takes rad/s
 
@@ -110,24 +138,55 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   void reconfigure(SafetyConfig& c) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     std::string why;
-    if (!guard_.update(c, [this](const SafetyConfig& x, std::string* w) { return supervisor_.configure(params(x), w); }, &why))
+    auto apply = [this](const SafetyConfig& x, std::string* w) {
+      const core::SafetyParams p = params(x);
+      *w = core::checkCeiling(p, ceiling_);
+      return w->empty() && supervisor_.configure(p, w);
+    };
+    if (!guard_.update(c, apply, &why))
       NODELET_ERROR("safety_supervisor: configuration refused, the one in force stays: %s", why.c_str());
   }
 
   // Each command is judged and forwarded when it arrives (no wait for a timer); the timer only steps when
   // commands stop, so the base then gets zeros at the nominal rate.
-  void cmdCb(const geometry_msgs::TwistStamped::ConstPtr& m) {
+  void cmdCb(const ros::MessageEvent<const geometry_msgs::TwistStamped>& e) {
+    const geometry_msgs::TwistStamped::ConstPtr& m = e.getConstMessage();
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    countCommanders(e.getPublisherName());
     in_.cmd_linear = m->twist.linear.x;
     in_.cmd_angular = m->twist.angular.z;
     if (!std::isfinite(m->twist.linear.y) || !std::isfinite(m->twist.linear.z)) in_.cmd_linear = NAN;
     in_.cmd_time = now();
     if (scheduler_->onSample(in_.cmd_time)) step(m->header.stamp);
   }
+  // Who publishes cmd/vel: the connected publishers (a second process shows up here as soon as it connects,
+  // before it sends) and the callers seen in the last second (one more that sends without staying connected).
+  // Nodelets in one manager share one publisher per topic, so this guards against other processes, which is
+  // what reaches the master from the network.
+  void countCommanders(const std::string& caller) {
+    const double t = now();
+    if (!caller.empty()) callers_[caller] = t;
+    for (auto it = callers_.begin(); it != callers_.end();)
+      it = t - it->second > 1.0 || t < it->second ? callers_.erase(it) : std::next(it);
+    const int n = std::max(static_cast<int>(cmd_sub_.getNumPublishers()), static_cast<int>(callers_.size()));
+    in_.commanders = allow_multiple_commanders_ ? std::min(n, 1) : n;
+    if (n > 1 && !allow_multiple_commanders_) {
+      std::ostringstream names;
+      for (const auto& c : callers_) names << (names.tellp() > 0 ? ", " : "") << c.first;
+      commanders_reason_ = std::to_string(n) + " publishers on cmd/vel (" + names.str() + ")";
+      NODELET_ERROR_THROTTLE(2.0, "safety_supervisor: %s; stopping until one is left", commanders_reason_.c_str());
+    }
+  }
+
   void handleCb(const HandleInput::ConstPtr& m) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     in_.push_force = m->push_force;
     in_.handle_time = now();
+    const core::Contact c = contactOf(*m);
+    const bool changed = c != in_.contact;
+    in_.contact = c;
+    // a hand leaving the handle acts now, not at the next command: the turn ends in this callback
+    if (changed && c != core::Contact::Held) step(ros::Time::now());
   }
   void estopCb(const std_msgs::Bool::ConstPtr& m) {
     if (m->data) setEstop(true, "e-stop topic");
@@ -151,14 +210,15 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
       else NODELET_WARN("safety_supervisor: e-stop released by %s", by);
     }
     in_.estop = on;
-    if (on) step(ros::Time(now()));  // act now, not at the next period
+    if (on) step(ros::Time::now());  // act now, not at the next period
   }
 
-  void tick(const ros::TimerEvent&) {
+  void tick() {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const double t = now();
+    countCommanders(std::string());  // a second publisher that connected but has not sent yet
     // commands have stopped for a period: step on every tick, so the base gets zeros at the nominal rate
-    if (scheduler_->onTimer(t)) step(ros::Time(t));
+    if (scheduler_->onTimer(t)) step(ros::Time::now());
   }
 
   // stamp: the time of the data behind the command (the controller's newest sensor sample)
@@ -167,9 +227,10 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     const double t = now();
     in_.now = t;
     const double dt = scheduler_->step(t);
-    const core::SafetyOutput out = supervisor_.step(in_, dt);
+    core::SafetyOutput out = supervisor_.step(in_, dt);
+    if (out.rule == core::SafetyRule::BadCommand && in_.commanders > 1) out.reason = commanders_reason_;
     geometry_msgs::TwistStamped::Ptr cmd(new geometry_msgs::TwistStamped);
-    cmd->header.stamp = stamp.isZero() ? ros::Time(t) : stamp;
+    cmd->header.stamp = stamp.isZero() ? ros::Time::now() : stamp;
     cmd->header.frame_id = base_frame_;
     cmd->twist.linear.x = out.linear;
     cmd->twist.angular.z = out.angular;
@@ -194,7 +255,12 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   }
 
   core::SafetySupervisor supervisor_;
+  core::SafetyParams ceiling_;
   core::SafetyInputs in_;
+  bool allow_multiple_commanders_{false};
+  std::map<std::string, double> callers_;  // cmd/vel caller id -> last seen [s, guard clock]
+  std::string commanders_reason_;
+  ros::Subscriber cmd_sub_;
   double rate_{50.0};
   std::unique_ptr<core::StepScheduler> scheduler_;
   std::string base_frame_;
@@ -206,7 +272,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   ros::Publisher cmd_pub_, state_pub_;
   std::vector<ros::Subscriber> subs_;
   ros::ServiceServer engage_srv_, release_srv_;
-  ros::Timer timer_;
+  GuardTimer timer_;
   std::string last_reason_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::SteadyTimer diag_timer_;

@@ -30,7 +30,7 @@ class ZedBodyInputNodelet : public nodelet::Nodelet {
     tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
     tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_);
     pub_ = nh.advertise<Skeleton>("body/skeleton_raw", 5);
-    sub_ = nh.subscribe("zed/objects", 2, &ZedBodyInputNodelet::objectsCb, this);
+    sub_ = nh.subscribe("zed/objects", 2, &ZedBodyInputNodelet::objectsCb, this, ros::TransportHints().tcpNoDelay());
   }
 
   void objectsCb(const zed_interfaces::ObjectsStamped::ConstPtr& msg) {

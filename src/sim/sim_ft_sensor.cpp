@@ -1,8 +1,8 @@
 // A simulated ATI Axia80 on loopback: answers RDT requests on UDP (start real-time / buffered, stop, software
 // bias), serves netftcalapi.xml over HTTP, and streams a wrench that is constant, played from a CSV file, or
-// pushed on sim/ft_wrench. Faults are injected on sim/ft_fault: silence, loss:P, reorder, duplicate,
-// status:0xHEX, truncated, oversized, garbage, restart (the stream counts from 1 again), none.
-#include <geometry_msgs/Wrench.h>
+// pushed on sim/ft_wrench (geometry_msgs/WrenchStamped). Faults are injected on sim/ft_fault: silence, loss:P,
+// reorder, duplicate, status:0xHEX, truncated, oversized, garbage, restart (the stream counts from 1 again), none.
+#include <geometry_msgs/WrenchStamped.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
@@ -14,7 +14,9 @@
 
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <mutex>
 #include <random>
@@ -38,6 +40,17 @@ class SimFtSensor {
     pnh.param("ft_rate", ft_rate_, 7812.0);
     pnh.param("counts_per_force", cpf_, 1e6);
     pnh.param("counts_per_torque", cpt_, 1e6);
+    // clock: records at ~rate on the monotonic clock, each the latest wrench (a sensor on the wall clock);
+    // wrench: one record per sim/ft_wrench message, on its stamp (a simulated trial: the sensor samples exactly
+    // what the virtual user did, when it did it, however the simulated clock and this process are scheduled)
+    std::string sampling;
+    pnh.param<std::string>("sampling", sampling, "clock");
+    if (sampling != "clock" && sampling != "wrench") {
+      ROS_FATAL("sim_ft_sensor: ~sampling must be clock or wrench (got %s)", sampling.c_str());
+      ros::shutdown();
+      return;
+    }
+    sample_wrenches_ = sampling == "wrench";
     std::vector<double> w;
     if (pnh.getParam("wrench", w) && w.size() == 6)
       for (int i = 0; i < 6; ++i) wrench_[i] = w[i];
@@ -51,7 +64,7 @@ class SimFtSensor {
     source_pub_.publish(me);
     interface_sub_ = nh.subscribe("base/interface", 2, &SimFtSensor::interfaceCb, this);
     allowed_from_ = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    wrench_sub_ = nh.subscribe("sim/ft_wrench", 10, &SimFtSensor::wrenchCb, this);
+    wrench_sub_ = nh.subscribe("sim/ft_wrench", 100, &SimFtSensor::wrenchCb, this, ros::TransportHints().tcpNoDelay());
     fault_sub_ = nh.subscribe("sim/ft_fault", 10, &SimFtSensor::faultCb, this);
     udp_ = ::socket(AF_INET, SOCK_DGRAM, 0);
     sockaddr_in sa{};
@@ -87,10 +100,17 @@ class SimFtSensor {
     }
     ROS_INFO("sim_ft_sensor: %zu wrench rows from %s", csv_.size(), path.c_str());
   }
-  void wrenchCb(const geometry_msgs::Wrench::ConstPtr& m) {
+  // The stamp says when the wrench was on the handle (a simulated time in a trial); zero: now.
+  void wrenchCb(const geometry_msgs::WrenchStamped::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    wrench_ = {m->force.x, m->force.y, m->force.z, m->torque.x, m->torque.y, m->torque.z};
+    const auto& f = m->wrench.force;
+    const auto& t = m->wrench.torque;
+    wrench_ = {f.x, f.y, f.z, t.x, t.y, t.z};
     csv_.clear();
+    if (sample_wrenches_ && samples_.size() < 4096) {
+      samples_.push_back({m->header.stamp.isZero() ? ros::Time::now().toSec() : m->header.stamp.toSec(), wrench_});
+      sample_cv_.notify_one();
+    }
   }
   void faultCb(const std_msgs::String::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -136,7 +156,21 @@ class SimFtSensor {
       }
       if (!streaming || refused_ || std::chrono::steady_clock::now() < allowed_from_) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        if (sample_wrenches_) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          samples_.clear();  // not streaming: nothing is sampled
+        }
         continue;
+      }
+      std::vector<Sample> batch;  // sampling on the wrench: the wrenches to send now
+      if (sample_wrenches_) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        sample_cv_.wait_for(lock, std::chrono::milliseconds(2), [this] { return !samples_.empty(); });
+        while (!samples_.empty() && static_cast<int>(batch.size()) < per_packet) {
+          batch.push_back(samples_.front());
+          samples_.pop_front();
+        }
+        if (batch.empty()) continue;  // back to the requests
       }
       std::string fault;
       {
@@ -157,15 +191,24 @@ class SimFtSensor {
         ROS_WARN_THROTTLE(1.0, "sim_ft_sensor: cannot parse fault '%s'; ignored", fault.c_str());
         fault.clear();
       }
-      std::vector<uint8_t> packet(per_packet * rdt::kRecordSize);
-      for (int i = 0; i < per_packet; ++i) {
+      const int records = sample_wrenches_ ? static_cast<int>(batch.size()) : per_packet;
+      std::vector<uint8_t> packet(records * rdt::kRecordSize);
+      for (int i = 0; i < records; ++i) {
         rdt::Record r;
         r.rdt_sequence = ++rdt_seq;
-        // the ADC sample this record is, so ft_sequence counts at ft_rate like the sensor's (not rounded per step)
-        ft_seq = static_cast<uint32_t>(std::llround(static_cast<double>(++adc_records) * ft_rate_ / rate_));
+        // the ADC sample this record is, so ft_sequence counts at ft_rate like the sensor's (not rounded per
+        // step): from the records sent at `rate`, or from the wrench's own time
+        ++adc_records;
+        if (sample_wrenches_) {
+          if (adc_records == 1) sample_zero_ = batch[i].time;
+          ft_seq = 1 + static_cast<uint32_t>(std::llround(std::max(0.0, batch[i].time - sample_zero_) * ft_rate_));
+          r.counts = countsOf(batch[i].wrench, bias);
+        } else {
+          ft_seq = static_cast<uint32_t>(std::llround(static_cast<double>(adc_records) * ft_rate_ / rate_));
+          r.counts = counts(csv_row++, bias);
+        }
         r.ft_sequence = ft_seq;
         r.status = status;
-        r.counts = counts(csv_row++, bias);
         rdt::encodeRecord(r, packet.data() + i * rdt::kRecordSize);
       }
       auto send = [&](const std::vector<uint8_t>& p) {
@@ -197,6 +240,7 @@ class SimFtSensor {
       } else {
         send(packet);
       }
+      if (sample_wrenches_) continue;  // paced by the wrenches, not the clock
       const long period_ns = static_cast<long>(1e9 * per_packet / rate_);
       next.tv_nsec += period_ns;
       while (next.tv_nsec >= 1000000000) {
@@ -213,6 +257,10 @@ class SimFtSensor {
       std::lock_guard<std::mutex> lock(mutex_);
       w = csv_.empty() ? wrench_ : csv_[row % csv_.size()];
     }
+    return countsOf(w, bias);
+  }
+
+  std::array<int32_t, 6> countsOf(const std::array<double, 6>& w, const std::array<int32_t, 6>& bias) const {
     std::array<int32_t, 6> c{};
     for (int i = 0; i < 6; ++i) c[i] = static_cast<int32_t>(std::lround(w[i] * (i < 3 ? cpf_ : cpt_))) - bias[i];
     return c;
@@ -258,6 +306,14 @@ class SimFtSensor {
 
   int port_{rdt::kPort}, http_port_{18080}, records_per_packet_{10}, udp_{-1};
   double rate_{1000}, ft_rate_{7812}, cpf_{1e6}, cpt_{1e6};
+  struct Sample {
+    double time;  // [s] when it was on the handle (ROS time: simulated in a trial)
+    std::array<double, 6> wrench;
+  };
+  bool sample_wrenches_{false};
+  std::deque<Sample> samples_;  // sampling on the wrench: received, not yet sent
+  std::condition_variable sample_cv_;
+  double sample_zero_{0.0};  // [s] the time ft_sequence counts from
   std::array<double, 6> wrench_{};
   std::vector<std::array<double, 6>> csv_;
   std::string fault_;

@@ -1,6 +1,11 @@
-// A simulated Ranger Mini V3 on an in-process CAN wire: it answers the real protocol (0x421, 0x141, 0x111) and
-// streams the real feedback (0x211, 0x221, 0x291, 0x361) at 50 Hz, with Double-Ackermann kinematics, the base's
+// A simulated Ranger Mini V3 on an in-process CAN wire: it answers the real protocol (0x421, 0x141, 0x111) within
+// a 5 ms physics step (on ROS time, the simulated clock in a trial) and streams the real feedback (0x211, 0x221,
+// 0x291, 0x361) at 50 Hz of physical time, as the real base does: a simulated clock that stalls stalls the
+// physics, not the CAN feedback, with Double-Ackermann kinematics, the base's
 // own 500 ms command timeout and acceleration limits. Faults can be injected on sim/base_fault.
+// AgileX publishes neither the Ranger Mini V3's acceleration nor its braking: the defaults (speeding up at
+// 1 m/s^2, braking at 4 m/s^2, wheels steering at 2 rad/s) are assumptions of this simulator, parameters so a
+// lab can set what it measures on its base (doc/simulation.md).
 #include <geometry_msgs/Pose2D.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -9,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "fuzzy_walker/CanFrame.h"
@@ -26,19 +32,27 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     std::string wire;
     pnh.param<std::string>("inproc_wire", wire, "ranger");
     pnh.param("max_accel", max_accel_, 1.0);
+    pnh.param("max_decel", max_decel_, 4.0);
     pnh.param("max_steer_rate", max_steer_rate_, 2.0);
+    pnh.param("pose_rate", pose_rate_, 50.0);  // [Hz] sim/base_pose, the true pose (at most the 200 Hz physics)
+    if (!(max_accel_ > 0.0) || !(max_decel_ > 0.0) || !(max_steer_rate_ > 0.0) || !(pose_rate_ > 0.0)) {
+      NODELET_FATAL("sim_ranger_base: max_accel, max_decel, max_steer_rate and pose_rate must be > 0; not starting");
+      return;
+    }
     bus_ = io::InProcessWire::named(wire)->endpoint();
     bus_->open(nullptr);
     pose_pub_ = nh.advertise<geometry_msgs::Pose2D>("sim/base_pose", 10);
     rx_pub_ = nh.advertise<CanFrame>("sim/base_rx", 50);  // every frame the host sent, for tests
     fault_sub_ = nh.subscribe("sim/base_fault", 5, &SimRangerBaseNodelet::faultCb, this);
     // ROS time, so a trial under use_sim_time runs the base at the simulated clock like every other node
-    timer_ = nh.createTimer(ros::Duration(kPeriod), &SimRangerBaseNodelet::tick, this);
+    timer_ = nh.createTimer(ros::Duration(kStep), &SimRangerBaseNodelet::tick, this);
+    feedback_timer_ = nh.createSteadyTimer(ros::WallDuration(kPeriod), [this](const ros::SteadyTimerEvent&) { feedback(); });
   }
 
   // "standby": a reboot (standby, 0x421 ignored for 0.5 s); "rc": the remote takes over until "none";
   // "estop": the base's e-stop until "none".
   void faultCb(const std_msgs::String::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
     fault_ = m->data;
     NODELET_INFO("sim_ranger_base: fault \"%s\"", fault_.c_str());
     if (fault_ == "standby") {
@@ -52,10 +66,13 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   }
 
   void tick(const ros::TimerEvent& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
     const double now = ros::Time::now().toSec();
-    // integrate over the time that really passed: a simulated clock may deliver two periods in one tick
+    // integrate over the time that really passed: a simulated clock may deliver two steps in one tick, or (its
+    // clock advancing 10 ms at a time) two ticks at one instant, the second of which must not move the base
     double dt = (e.current_real - e.last_real).toSec();
-    if (!(dt > 0.0) || dt > 0.1) dt = kPeriod;
+    if (e.last_real.isZero() || dt > 0.1) dt = kStep;
+    if (!(dt > 0.0)) dt = 0.0;
     core::CanFrame f;
     while (bus_->receive(&f, 0) == io::CanRead::Frame) {
       if (rx_pub_.getNumSubscribers() > 0) {
@@ -82,15 +99,36 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     if (now - last_cmd_ > 0.5 || control_mode_ != core::ranger::CONTROL_CAN || now < mode_change_until_ ||
         fault_ == "estop")
       target_v_ = target_w_ = target_steer_ = 0.0;
-    const double dv = std::max(-max_accel_ * dt, std::min(max_accel_ * dt, target_v_ - v_));
+    const bool braking = std::fabs(target_v_) < std::fabs(v_) || target_v_ * v_ < 0.0;
+    const double rate = braking ? max_decel_ : max_accel_;
+    const double dv = std::max(-rate * dt, std::min(rate * dt, target_v_ - v_));
     v_ += dv;
     steer_ += std::max(-max_steer_rate_ * dt, std::min(max_steer_rate_ * dt, target_steer_ - steer_));
+    odom_.update(motion(), mode_, dt, geometry_);
+    // on average at pose_rate and kPeriod however the physics steps fall (the remainder carries over)
+    since_pose_ += dt;
+    if (since_pose_ + 1e-9 >= 1.0 / pose_rate_) {
+      since_pose_ = std::min(since_pose_ - 1.0 / pose_rate_, 1.0 / pose_rate_);
+      geometry_msgs::Pose2D p;
+      p.x = odom_.x;
+      p.y = odom_.y;
+      p.theta = odom_.yaw;
+      pose_pub_.publish(p);
+    }
+  }
+
+  core::MotionState motion() const {
     core::MotionState ms;
     ms.linear = v_;
     ms.steering = steer_;
     ms.angular = mode_ == core::ranger::MODE_SPIN ? target_w_ : core::ackermannYawRate(v_, steer_, geometry_);
-    odom_.update(ms, mode_, dt, geometry_);
+    return ms;
+  }
 
+  void feedback() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = ros::Time::now().toSec();
+    const core::MotionState ms = motion();
     const uint8_t vehicle = fault_ == "estop" ? core::ranger::VEHICLE_ESTOP : core::ranger::VEHICLE_NORMAL;
     send({core::ranger::kSystemState, vehicle, control_mode_, 0x00, 0xF0, 0x00, 0x00, 0x00, count_++});
     auto be16 = [](double x) { const int16_t v = static_cast<int16_t>(std::lround(x * 1000)); return std::make_pair(uint8_t(uint16_t(v) >> 8), uint8_t(v & 0xff)); };
@@ -103,11 +141,6 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     mode.data[1] = now < mode_change_until_ ? 1 : 0;
     bus_->send(mode);
     send({core::ranger::kBms, 87, 100, 0x00, 0xFC, 0xFF, 0xF1, 0x01, 0x31});
-    geometry_msgs::Pose2D p;
-    p.x = odom_.x;
-    p.y = odom_.y;
-    p.theta = odom_.yaw;
-    pose_pub_.publish(p);
   }
 
   void send(std::initializer_list<uint32_t> idAndBytes) {
@@ -124,11 +157,16 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   core::Odometry2D odom_;
   uint8_t control_mode_{core::ranger::CONTROL_STANDBY}, mode_{core::ranger::MODE_DUAL_ACKERMANN}, count_{0};
   double target_v_{0}, target_w_{0}, target_steer_{0}, v_{0}, steer_{0};
-  double last_cmd_{-1e9}, mode_change_until_{0}, rebooting_until_{0}, max_accel_{1.0}, max_steer_rate_{2.0};
+  double last_cmd_{-1e9}, mode_change_until_{0}, rebooting_until_{0}, max_accel_{1.0}, max_decel_{4.0};
+  double max_steer_rate_{2.0};
   std::string fault_;
   ros::Publisher pose_pub_, rx_pub_;
   ros::Subscriber fault_sub_;
   ros::Timer timer_;
+  ros::SteadyTimer feedback_timer_;
+  double since_pose_{0.0}, pose_rate_{50.0};
+  std::mutex mutex_;  // the physics (ROS timer), the feedback (steady timer) and the fault callback
+  static constexpr double kStep = 0.005;   // [s] physics and command handling
   static constexpr double kPeriod = 0.02;  // [s] the base's 50 Hz feedback period
 };
 

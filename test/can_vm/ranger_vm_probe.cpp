@@ -1,7 +1,8 @@
 // Runs the Ranger driver on a real kernel CAN interface (vcan0 in the test VM): a fresh command until the
 // file /tmp/cmd_stop appears, then none, until /tmp/probe_stop appears; candump checks the stream, the zero
-// frames after the timeout and the re-enable. Prints its phase times (CLOCK_REALTIME, the clock of candump's
-// timestamps) and what it decoded.
+// frames after the timeout and the re-enable. As RangerBase does, one thread owns the link (opens, reads,
+// closes and reopens it when the interface goes down and up) while the 50 Hz tick sends from another. Prints
+// its phase times (CLOCK_REALTIME, the clock of candump's timestamps) and what it decoded.
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -32,10 +33,22 @@ int main(int argc, char** argv) {
   }
   io::RangerDriver driver(bus, io::RangerDriverConfig());
   std::atomic<bool> running{true};
-  std::thread rx([&] {
+  std::atomic<unsigned long> reopens{0}, closes{0};
+  std::thread rx([&] {  // the link's owner
     core::CanFrame f;
     uint32_t detail = 0;
+    bool was_open = true;
     while (running) {
+      if (!bus.isOpen()) {
+        if (was_open) ++closes;
+        was_open = false;
+        if (!bus.open(nullptr)) {
+          usleep(10000);
+          continue;
+        }
+        was_open = true;
+        ++reopens;
+      }
       const io::CanRead r = bus.receive(&f, 20, &detail);
       if (r == io::CanRead::Frame) driver.onFrame(f, realtime());
       else if (r == io::CanRead::BusError) driver.onBusError(realtime());
@@ -68,11 +81,11 @@ int main(int argc, char** argv) {
   const io::RangerStatus s = driver.status(realtime());
   std::printf("PROBE_REPORT vehicle_state=%d control_mode=%d battery=%.1f error_code=%d linear=%.3f angular=%.3f "
               "steering=%.3f mode=%d bms_soc=%d bms_voltage=%.1f bms_current=%.1f bms_temp=%.1f unknown=%lu bad_dlc=%lu "
-              "fell_out=%lu reenables=%lu sent=%lu send_failures=%lu rejected=%lu\n",
+              "fell_out=%lu reenables=%lu sent=%lu send_failures=%lu rejected=%lu closes=%lu reopens=%lu\n",
               s.feedback.system.vehicle_state, s.feedback.system.control_mode, s.feedback.system.battery_voltage,
               s.feedback.system.error_code, s.feedback.motion.linear, s.feedback.motion.angular, s.feedback.motion.steering,
               s.feedback.mode.motion_mode, s.feedback.bms.soc, s.feedback.bms.voltage, s.feedback.bms.current,
               s.feedback.bms.temperature, s.unknown_ids, s.bad_dlc, s.fell_out_of_can_mode, s.reenables_sent,
-              s.frames_sent, s.send_failures, s.rejected_commands);
+              s.frames_sent, s.send_failures, s.rejected_commands, closes.load(), reopens.load());
   return 0;
 }

@@ -9,6 +9,8 @@
   <arg name="camera" default="zed" doc="zed (the objects fixture) or external (the test publishes body/skeleton_raw)"/>
   <arg name="rdt_port" default="49187"/>
   <arg name="http_port" default="18087"/>
+  <arg name="realtime_priority" default="0"/>
+  <arg name="manager_launch_prefix" default=""/>
   <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor">
     <param name="rate" value="1000"/>
     <param name="records_per_packet" value="1"/>
@@ -23,6 +25,8 @@
     <arg name="ft_port" value="$(arg rdt_port)"/>
     <arg name="ft_calibration_url" value="http://127.0.0.1:$(arg http_port)/netftcalapi.xml"/>
     <arg name="base_interface" value="inproc"/>
+    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="manager_launch_prefix" value="$(arg manager_launch_prefix)"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
   <node if="$(eval camera == 'zed')" pkg="fuzzy_walker" type="zed_objects_publisher.py" name="zed_objects_publisher"/>

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """FtDriver against the simulated sensor: streaming and scaling, the rate, tare, and every injected fault
-with its documented reaction (ft/healthy false within the 50 ms timeout, counters, nothing malformed published)."""
+with its documented reaction (ft/healthy false within the 100 ms timeout, counters, nothing malformed published).
+~tare_mode says which tare the driver under test was launched with: software (0x0042 to the sensor) or host."""
 import sys
 import time
 import unittest
@@ -63,15 +64,23 @@ class FtDriver(unittest.TestCase):
 
         tare = rospy.ServiceProxy("ft/sensor_tare", Trigger)
         tare.wait_for_service(5.0)
-        self.assertTrue(tare().success)
+        res = tare()
+        self.assertTrue(res.success, res.message)
+        mode = rospy.get_param("~tare_mode")
+        if mode == "software":  # the sensor biases itself
+            self.assertIn("0x0042", res.message)
+        elif mode == "host":  # the driver subtracts the mean of its latest samples
+            self.assertIn("host bias set from", res.message)
+        else:
+            self.fail("~tare_mode must be software or host (got %r)" % mode)
         rospy.sleep(0.3)
         for m in settle(self.raw, 0.2)[-20:]:
             for got in values(m):
                 self.assertAlmostEqual(got, 0.0, places=4)
 
-        # silence: healthy false within the 50 ms timeout (plus the 5 ms check period and delivery)
+        # silence: healthy false within the 100 ms timeout (plus the 5 ms check period and delivery)
         latency = self.time_until_unhealthy("silence")
-        self.assertLess(latency, 0.1, "silence detected after %.3f s" % latency)
+        self.assertLess(latency, 0.15, "silence detected after %.3f s" % latency)
         self.inject("none")
         self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 3.0), "no recovery after silence")
 

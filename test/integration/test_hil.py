@@ -12,7 +12,7 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from fuzzy_walker.msg import CanFrame
-from geometry_msgs.msg import Wrench
+from geometry_msgs.msg import WrenchStamped
 from std_msgs.msg import Bool, Float64, String
 
 from walker_test_util import Collector
@@ -38,8 +38,8 @@ def preflight():
 
 class Hil(unittest.TestCase):
     def push(self, force, torque):
-        w = Wrench()
-        w.force.x, w.torque.z = force, torque
+        w = WrenchStamped()  # stamp zero: on the handle now
+        w.wrench.force.x, w.wrench.torque.z = force, torque
         for _ in range(5):  # the simulated sensor holds the last wrench it was given
             self.wrench_pub.publish(w)
             rospy.sleep(0.02)
@@ -49,7 +49,7 @@ class Hil(unittest.TestCase):
         return [motion(m) for m in self.frames.since(t0) if m.id == 0x111]
 
     def test_walker_on_simulated_hardware(self):
-        self.wrench_pub = rospy.Publisher("sim/ft_wrench", Wrench, queue_size=10)
+        self.wrench_pub = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=10)
         abduction = rospy.Publisher("test/abduction", Float64, queue_size=1, latch=True)
         camera = rospy.Publisher("test/camera", String, queue_size=1, latch=True)
         fault = rospy.Publisher("sim/ft_fault", String, queue_size=1, latch=True)

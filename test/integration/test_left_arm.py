@@ -12,7 +12,7 @@ import rospy
 import rostest
 import tf2_ros
 from fuzzy_walker.msg import Abduction, CanFrame, Keypoint3D, Skeleton
-from geometry_msgs.msg import TwistStamped, Wrench
+from geometry_msgs.msg import TwistStamped, WrenchStamped
 
 from fuzzy_walker.sim.skeleton import abduction_of, body18
 from walker_test_util import Collector, settle
@@ -25,7 +25,7 @@ class LeftArm(unittest.TestCase):
         self.tf = tf2_ros.Buffer()
         tf2_ros.TransformListener(self.tf)
         self.skel_pub = rospy.Publisher("body/skeleton_raw", Skeleton, queue_size=5)
-        self.wrench_pub = rospy.Publisher("sim/ft_wrench", Wrench, queue_size=10)
+        self.wrench_pub = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=10)
         self.angle = None
         self.timer = rospy.Timer(rospy.Duration(1.0 / 30), self.publish_skeleton)
 
@@ -54,8 +54,8 @@ class LeftArm(unittest.TestCase):
         self.skel_pub.publish(m)
 
     def push(self, force, torque):
-        w = Wrench()
-        w.force.x, w.torque.z = force, torque
+        w = WrenchStamped()  # stamp zero: on the handle now
+        w.wrench.force.x, w.wrench.torque.z = force, torque
         for _ in range(5):
             self.wrench_pub.publish(w)
             rospy.sleep(0.02)

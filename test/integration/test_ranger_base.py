@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """RangerBase over the in-process CAN wire against the simulated base: it drives, stops on its own command
 timeout, reports health, re-enables CAN mode after the base falls to standby, and never forwards NaN; the
-simulated base's path matches the closed-form Double-Ackermann radius."""
+driver's wheel angle in 0x111 is the Double-Ackermann one for the commanded radius, and the simulated base's path
+has the radius that angle gives."""
 import math
 import sys
 import threading
@@ -12,6 +13,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Pose2D, TwistStamped
 from nav_msgs.msg import Odometry
+from fuzzy_walker.msg import CanFrame
 from std_msgs.msg import Bool, String
 
 from walker_test_util import Collector
@@ -67,20 +69,26 @@ class RangerBase(unittest.TestCase):
         self.fault_pub.publish(String(data="standby"))
         self.assertIsNotNone(self.healthy.wait_for(lambda m: not m.data, 2.0), "standby not reported")
         self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 3.0), "CAN mode not re-enabled")
-        d = self.diag.wait_for(lambda a: any("can_mode_reenables_sent" in [v.key for v in s.values] for s in a.status), 5.0)
-        self.assertIsNotNone(d, "no base diagnostics")
-        status = [s for s in d.status if "can_mode_reenables_sent" in [v.key for v in s.values]][0]
-        values = {v.key: v.value for v in status.values}
-        self.assertGreaterEqual(int(values["fell_out_of_can_mode"]), 1)
-        self.assertGreaterEqual(int(values["rejected_commands"]), 1)
+        def base_values(a):
+            for s in a.status:
+                v = {x.key: x.value for x in s.values}
+                if "can_mode_reenables_sent" in v:
+                    return v
+            return None
+
+        # diagnostics come at 1 Hz: wait for one from after the fault
+        d = self.diag.wait_for(lambda a: base_values(a) is not None and int(base_values(a)["fell_out_of_can_mode"]) >= 1, 5.0)
+        self.assertIsNotNone(d, "no base diagnostics counting the fall out of CAN mode")
+        self.assertGreaterEqual(int(base_values(d)["rejected_commands"]), 1)
         self.stop = True
 
     def test_simulated_base_turns_on_the_double_ackermann_circle(self):
-        """The simulated base's true path, driven through real CAN frames, against the closed form: inner wheel
-        angle delta gives a centre radius R = L / (2 tan delta) + W / 2, and the driver picks delta for
-        R = v / omega."""
+        """The driver's choice, read from the 0x111 frames it sends: for R = v / omega the inner wheel angle of a
+        Double-Ackermann base is delta = atan(L / (2 (R - W / 2))). The simulated base's true path, driven by
+        those frames, is a circle of the radius that angle gives, R = L / (2 tan delta) + W / 2."""
         self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 15.0), "base never became healthy")
         poses = Collector("sim/base_pose", Pose2D)
+        frames = Collector("sim/base_rx", CanFrame)
         v, w = 0.3, 0.25
         self.command = (v, w)
         self.assertIsNotNone(self.odom.wait_for(lambda m: abs(m.twist.twist.linear.x - v) < 0.005, 6.0))
@@ -88,8 +96,20 @@ class RangerBase(unittest.TestCase):
         t0 = rospy.get_time()
         rospy.sleep(6.0)
         pts = [(p.x, p.y) for p in poses.since(t0)]
+        sent = [f for f in frames.since(t0) if f.id == 0x111]
         self.command = None
         self.stop = True
+        wheelbase, track = 0.494, 0.364
+        self.assertGreater(len(sent), 100)
+
+        def field(f, i):  # big-endian int16 at bytes i, i+1, in 0.001 units
+            x = f.data[i] << 8 | f.data[i + 1]
+            return (x - 65536 if x & 0x8000 else x) / 1000.0
+        steering = {field(f, 6) for f in sent}
+        self.assertEqual(len(steering), 1, "the wheel angle changed under a constant command: %s" % steering)
+        delta = steering.pop()
+        self.assertAlmostEqual(delta, math.atan(wheelbase / (2.0 * (v / w - track / 2.0))), delta=0.0006)  # 1 mrad steps
+        self.assertEqual({field(f, 0) for f in sent}, {v})
         self.assertGreater(len(pts), 200)
         # least-squares circle: x^2 + y^2 + D x + E y + F = 0
         import numpy as np
@@ -97,12 +117,8 @@ class RangerBase(unittest.TestCase):
         b = -np.array([x * x + y * y for x, y in pts])
         d, e, f = np.linalg.lstsq(a, b, rcond=None)[0]
         radius = math.sqrt(d * d / 4 + e * e / 4 - f)
-        wheelbase, track = 0.494, 0.364
-        expected = v / w
-        delta = math.atan(wheelbase / (2.0 * (expected - track / 2.0)))
-        closed_form = wheelbase / (2.0 * math.tan(delta)) + track / 2.0
-        self.assertAlmostEqual(closed_form, expected, places=9)
-        self.assertAlmostEqual(radius, closed_form, delta=0.01 * closed_form)
+        expected = wheelbase / (2.0 * math.tan(delta)) + track / 2.0
+        self.assertAlmostEqual(radius, expected, delta=0.01 * expected)
         residual = max(abs(math.hypot(x + d / 2, y + e / 2) - radius) for x, y in pts)
         self.assertLess(residual, 0.005)
         # distance per second along the path is the speed: the base integrates the time that passed

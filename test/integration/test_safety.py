@@ -18,8 +18,9 @@ from walker_test_util import Collector
 
 # fault -> (how to inject, how to clear, detection time [s] before the 100 ms reaction budget starts, rule)
 FAULTS = {
-    "no_hand": ("synthetic", "no_hand", 0.3 + 0.05, "no_hand"),   # deadman hold time (+ the admittance decay)
-    "ft_stale": ("synthetic", "ft_silent", 0.05, "ft_stale"),      # ft_timeout
+    "no_hand": ("synthetic", "no_hand", 0.01, "no_hand"),          # doubtful on the first sample without a hand
+                                                                   # (100 Hz here), released 0.1 s later
+    "ft_stale": ("synthetic", "ft_silent", 0.1, "ft_stale"),       # ft_timeout
     "ft_unhealthy": ("synthetic", "ft_unhealthy", 0.05, "ft_unhealthy"),  # ft/healthy at 20 Hz
     "vision": ("synthetic", "camera_lost", 0.2 + 0.04, "vision_degraded"),  # vision_timeout + a skeleton period
     "base_fault": ("base", "estop", 0.04, "base_fault"),           # two base/healthy evaluations

@@ -31,7 +31,7 @@ class BadCommand(unittest.TestCase):
                 t.header.stamp = rospy.Time.now()
                 t.twist.linear.x, t.twist.angular.z, t.twist.linear.y = state["v"], state["w"], state["vy"]
                 cmd.publish(t)
-                h = HandleInput(push_force=16.0)
+                h = HandleInput(push_force=16.0, contact=HandleInput.CONTACT_HELD)
                 h.header.stamp = rospy.Time.now()
                 handle.publish(h)
                 healthy.publish(Bool(data=True))

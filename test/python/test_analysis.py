@@ -173,6 +173,12 @@ def test_analysis_refuses_sessions_it_cannot_calibrate():
     s["speed"] = (s["speed"][0], np.zeros_like(s["speed"][1]))
     with pytest.raises(analysis.AnalysisError, match="no trial"):
         analysis.analyse(s)
+    # means that ascend but lie closer together than the controller's smallest term width can separate
+    r = analysis.analyse(synthetic_session())
+    for k, v in (("L", 20.02), ("S", 20.0), ("R", 19.99)):
+        r["table1"][k]["angle"] = (v, 1.0)
+    with pytest.raises(analysis.AnalysisError, match="too close together"):
+        analysis.profile_from(r)
 
 
 # ------------------------------------------------------------------ rosbags and the calibrate tool

@@ -77,8 +77,11 @@ def vm_output():
     return out
 
 
-def _frames(out):
+def _frames(out, part=None):
+    """(time, id, payload) from candump: part 0 before the interface went down, 1 after it came up, None both."""
     dump = out.split("VM_DUMP_BEGIN", 1)[1].split("VM_DUMP_END", 1)[0]
+    if part is not None:
+        dump = dump.split("VM_DUMP_SPLIT", 1)[part]
     frames = []
     for m in re.finditer(r"\((\d+\.\d+)\) vcan0 ([0-9A-F]{3})#([0-9A-F]*)", dump):
         frames.append((float(m.group(1)), int(m.group(2), 16), m.group(3)))
@@ -148,4 +151,20 @@ def test_feedback_decoded(vm_output):
     assert r["bms_current"] == pytest.approx(-1.5) and r["bms_temp"] == pytest.approx(30.5)
     assert r["unknown"] >= 1, "0x231 should be counted as an unknown id"
     assert r["bad_dlc"] >= 1, "a 2-byte 0x211 should be rejected"
-    assert r["send_failures"] == 0 and r["rejected"] == 0
+    assert r["rejected"] == 0
+
+
+def test_the_link_goes_down_and_up_while_frames_are_sent(vm_output):
+    """vcan0 down for 0.3 s under the driving probe: sends fail (counted, nothing written anywhere else), the
+    receive thread, the link's one owner, sees the link gone and reopens it once the interface is back, and
+    the 50 Hz stream with the command resumes on the new socket."""
+    r = _report(vm_output)
+    assert r["send_failures"] >= 1, "no send failed while the interface was down"
+    assert r["closes"] >= 1 and r["reopens"] >= 1, r
+    assert r["reopens"] <= 5, "the owner reopened a down interface in a loop (%d times)" % r["reopens"]
+    before, after = _frames(vm_output, 0), _frames(vm_output, 1)
+    assert any(i == 0x111 and p == "012C0000000000B9" for _, i, p in before)
+    resumed = [t for t, i, p in after if i == 0x111 and p == "012C0000000000B9"]
+    assert len(resumed) > 10, "the command did not resume after the interface came back"
+    print(f"link down and up: {int(r['send_failures'])} sends failed, {int(r['reopens'])} reopen(s), "
+          f"{len(resumed)} motion frames after")

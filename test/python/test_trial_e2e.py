@@ -68,10 +68,11 @@ def test_trial_bags_hold_the_real_interfaces(run):
             info = bag.get_type_and_topic_info().topics
             for t in TOPICS:
                 assert info[t].message_count > 0, (exp, t)
-            # the F/T stream reached the controllers through the RDT driver at 1 kHz of wall clock, i.e.
-            # 250 Hz of the 4x simulated clock: about 5 handle samples per 50 Hz command
+            # the F/T stream reached the controllers through the RDT driver, one record per wrench of the
+            # virtual user (100 Hz of simulated time): two handle samples per 50 Hz command (fewer while the
+            # supervisor steps on its timer between trials and while the loaded machine drops a wrench)
             ratio = info["/ft/handle"].message_count / info["/cmd/safe"].message_count
-            assert 3.5 < ratio < 6.5, ratio
+            assert 1.3 < ratio < 2.3, ratio
             laws = {m.controller for _, m, _ in bag.read_messages(["/controller/state"])}
             assert law in laws
             cmds = [m.twist for _, m, _ in bag.read_messages(["/cmd/safe"])]
@@ -89,3 +90,16 @@ def test_trial_fuzzy_controller_lowers_wrist_torque_for_user_five(run):
     for direction in ("S", "R"):
         assert t3["%s-PC" % direction]["abs"] < t3["%s-CC" % direction]["abs"], t3
     assert s["not_completed"] == []
+
+
+def test_no_false_stop_while_the_user_walks(run):
+    """The virtual user's push and lean oscillate with gait; only a release or a fault may stop the walker
+    between the push's build-up and the finish line (report.false_stops)."""
+    rc, out, d = run
+    s = json.load(open(os.path.join(d, "summary.json")))
+    assert s["false_stop_count"] == 0, s["false_stops"]
+    # and the virtual user did lean on the handle: the bags carry the vertical load the contact test reads
+    import rosbag
+    with rosbag.Bag(os.path.join(d, "bags", "exp1_user5.bag")) as bag:
+        loads = [m.vertical_load for _, m, _ in bag.read_messages(["/ft/handle"])]
+    assert max(loads) > 15.0 and min(loads) < 5.0  # leaning while walking, nothing while standing between trials

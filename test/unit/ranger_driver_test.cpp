@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <vector>
 
 #include "fuzzy_walker/io/ranger_driver.h"
@@ -86,6 +89,43 @@ TEST(RangerDriver, ReenablesAfterStandbyOrRemote) {
   EXPECT_EQ(frames.size(), 1u);
   r.feed(frame(0x211, {0, ranger::CONTROL_RC, 0, 240, 0, 0, 0, 0}), 0.1);
   EXPECT_EQ(r.driver.status(0.1).reason, "remote control active");
+}
+
+// A stop, or the end of a turn, goes out when it is commanded, not at the next tick.
+TEST(RangerDriver, AStopOrTheEndOfATurnIsSentAtOnce) {
+  Rig r;
+  r.baseReady(0.0);
+  r.driver.setCommand(0.5, 1.0, 0.0);
+  r.driver.tick(0.02);
+  auto frames = r.drain();
+  ASSERT_EQ(frames.size(), 1u);
+  const int16_t steer = static_cast<int16_t>(frames[0].data[6] << 8 | frames[0].data[7]);
+  EXPECT_GT(steer, 0);  // turning left
+  r.driver.setCommand(0.5, 1.0, 0.03);  // the same command: waits for the tick
+  EXPECT_TRUE(r.drain().empty());
+  r.driver.setCommand(0.45, 0.0, 0.035);  // the turn ends: straight at once, at the commanded speed
+  frames = r.drain();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].id, 0x111u);
+  EXPECT_EQ(Rig::linear(frames[0]), 450);
+  EXPECT_EQ(frames[0].data[6] << 8 | frames[0].data[7], 0);
+  r.driver.setCommand(0.3, 0.0, 0.038);  // slower, still straight: the tick will carry it
+  EXPECT_TRUE(r.drain().empty());
+  r.driver.setCommand(0.0, 0.0, 0.039);  // the stop: at once
+  frames = r.drain();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(Rig::linear(frames[0]), 0);
+  r.driver.setCommand(0.0, 0.0, 0.040);  // already stopped: nothing extra
+  EXPECT_TRUE(r.drain().empty());
+  EXPECT_EQ(r.driver.status(0.04).immediate_stops, 2u);
+  // a rejected command after motion is a stop too
+  r.driver.setCommand(0.4, 0.0, 0.05);
+  r.driver.tick(0.06);
+  r.drain();
+  r.driver.setCommand(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.07);
+  frames = r.drain();
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(Rig::linear(frames[0]), 0);
 }
 
 TEST(RangerDriver, RejectsBadCommandsAndCountsBadFrames) {
@@ -189,4 +229,46 @@ TEST(RangerDriver, HoldsStillUntilTheStartHoldEnds) {
       }
     }
   }
+}
+
+// The nodelet's threads: the send timer, the receive thread, command callbacks and diagnostics, all at once.
+// Checks behaviour loosely; its point is ThreadSanitizer (fuzzy_walker_tsan_test runs this file too).
+TEST(RangerDriver, ConcurrentTicksFramesCommandsAndStatus) {
+  Rig r;
+  std::atomic<bool> running{true};
+  std::atomic<int> ticks{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  auto now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  std::thread tick([&] {
+    while (running) {
+      r.driver.tick(now());
+      ++ticks;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  std::thread rx([&] {
+    while (running) {
+      r.baseReady(now());
+      r.drain();
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+  });
+  std::thread cmd([&] {
+    for (int k = 0; running; ++k) {
+      r.driver.setCommand(0.3, k % 2 ? 0.2 : -0.2, now());
+      std::this_thread::sleep_for(std::chrono::microseconds(700));
+    }
+  });
+  bool healthy = false;
+  for (int k = 0; k < 300; ++k) {
+    healthy = healthy || r.driver.status(now()).healthy;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  running = false;
+  tick.join();
+  rx.join();
+  cmd.join();
+  EXPECT_GT(ticks.load(), 100);
+  EXPECT_TRUE(healthy);
+  EXPECT_GT(r.driver.status(now()).frames_sent, 100u);
 }

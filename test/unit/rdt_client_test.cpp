@@ -130,3 +130,55 @@ TEST(SampleClock, ReanchorsWhenTheCounterRestarts) {
   EXPECT_NEAR(s, 10.2, 1e-9);
   EXPECT_NEAR(clock.stamp(2, 10.201), 10.201, 1e-3);
 }
+
+// The receive clock set back (NTP, a user) or forward: the stamps follow it at once, evenly spaced again, rather
+// than crawling on from the old timeline.
+TEST(SampleClock, FollowsAReceiveClockThatIsSet) {
+  for (double step : {-60.0, +60.0}) {
+    rdt::SampleClock clock(1000.0);
+    uint32_t k = 0;
+    for (; k < 500; ++k) clock.stamp(k, 1000.0 + 0.001 * k + 0.002);
+    const double first = clock.stamp(k, 1000.0 + 0.001 * k + 0.002 + step);
+    EXPECT_NEAR(first, 1000.0 + 0.001 * k + 0.002 + step, 1e-9) << step;
+    double last = first;
+    for (++k; k < 1000; ++k) {
+      const double s = clock.stamp(k, 1000.0 + 0.001 * k + 0.002 + step);
+      EXPECT_NEAR(s - last, 0.001, 1e-6) << step << " " << k;
+      last = s;
+    }
+  }
+}
+
+// The receive clock stops for 170 ms while the records keep coming (the host's clock delivered late, as a
+// simulated clock can be), then catches up: the stamps keep the sensor's spacing throughout.
+TEST(SampleClock, AStalledReceiveClockDoesNotBunchTheStamps) {
+  rdt::SampleClock clock(1000.0);
+  uint32_t k = 0;
+  double last = 0.0;
+  for (; k < 500; ++k) last = clock.stamp(k, 10.0 + 0.001 * k + 0.002);
+  const double stalled = 10.0 + 0.001 * k + 0.002;
+  for (int i = 0; i < 170; ++i, ++k) {
+    const double s = clock.stamp(k, stalled);  // the receive clock stands still
+    EXPECT_GE(s - last, 0.999 * 0.001 - 1e-9) << i;
+    last = s;
+  }
+  for (int i = 0; i < 500; ++i, ++k) {
+    const double s = clock.stamp(k, 10.0 + 0.001 * k + 0.002);
+    EXPECT_GE(s - last, 0.999 * 0.001 - 1e-9) << i;
+    EXPECT_LE(s - last, 0.0011 + 1e-9) << i;
+    last = s;
+  }
+}
+
+// While the least delay is still being learnt (a stream's first records), a receive clock one step behind every
+// so often (a simulated clock delivered late) still cannot put two records on one stamp.
+TEST(SampleClock, LearningTheDelayNeverBunchesTheStamps) {
+  rdt::SampleClock clock(1000.0);
+  double last = clock.stamp(0, 10.0);
+  for (uint32_t k = 1; k < 100; ++k) {
+    const double lag = k % 3 == 0 ? 0.010 : 0.0;  // 10 records of sensor time
+    const double s = clock.stamp(10 * k, 10.0 + 0.010 * k - lag);
+    EXPECT_GE(s - last, 0.5 * 0.010 - 1e-9) << k;
+    last = s;
+  }
+}

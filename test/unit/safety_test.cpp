@@ -19,6 +19,7 @@ SafetyInputs healthy(double now, double v = 0.5, double w_dps = 30.0) {
   s.cmd_time = now;
   s.push_force = 16.0;
   s.handle_time = now;
+  s.contact = Contact::Held;
   s.ft_healthy = true;
   s.ft_healthy_time = now;
   s.vision_valid = true;
@@ -85,7 +86,11 @@ TEST(Safety, EveryFaultStopsWithin100ms) {
   const std::pair<SafetyRule, std::function<void(SafetyInputs&)>> faults[] = {
       {SafetyRule::BaseFault, [](SafetyInputs& s) { s.base_healthy = false; }},
       {SafetyRule::BaseFault, [](SafetyInputs& s) { s.base_time = -1; }},
-      {SafetyRule::FtStale, [](SafetyInputs& s) { s.handle_time = s.now - 0.06; }},
+      {SafetyRule::FtStale, [](SafetyInputs& s) { s.handle_time = s.now - 0.12; }},
+      // from "after now": the clock went back (the guard clock is monotonic on the walker, but not in a bag)
+      {SafetyRule::FtStale, [](SafetyInputs& s) { s.handle_time = s.now + 1.0; }},
+      {SafetyRule::NoHand, [](SafetyInputs& s) { s.contact = Contact::Released; }},
+      {SafetyRule::ContactDoubtful, [](SafetyInputs& s) { s.contact = Contact::Doubtful; }},
       {SafetyRule::FtStale, [](SafetyInputs& s) { s.push_force = std::nan(""); }},
       {SafetyRule::FtUnhealthy, [](SafetyInputs& s) { s.ft_healthy = false; }},
       {SafetyRule::BadCommand, [](SafetyInputs& s) { s.cmd_linear = std::nan(""); }},
@@ -118,6 +123,34 @@ TEST(Safety, DeadmanAfterTheHoldTimeAndResumeFromZero) {
   const SafetyOutput first = r.sup.step(healthy(r.t), kDt);
   EXPECT_EQ(first.rule, SafetyRule::Ok);
   EXPECT_LE(first.linear, 0.8 * kDt + 1e-9);
+}
+
+// A hand leaving the handle mid-turn: the turn ends in the first period, the speed within the fault
+// deceleration; the walker resumes, from rest, once the contact is held again (doubt does not latch).
+TEST(Safety, DoubtfulContactEndsTheTurnAtOnceAndDoesNotLatch) {
+  Rig r;
+  r.drive(3.0, [](SafetyInputs& s) { s.cmd_linear = 0.5; s.cmd_angular = 89 * kDeg; });
+  SafetyInputs s = healthy(r.t, 0.5, 89);
+  s.contact = Contact::Doubtful;
+  SafetyOutput out = r.sup.step(s, kDt);
+  EXPECT_EQ(out.rule, SafetyRule::ContactDoubtful);
+  EXPECT_EQ(out.angular, 0.0);
+  EXPECT_GT(out.linear, 0.0);  // through the fault deceleration, not a step (the base could not follow one)
+  EXPECT_NEAR(out.linear, 0.5 - SafetyParams().fault_linear_decel * kDt, 1e-9);
+  SafetyRule rule;
+  const double t = r.timeToZero([](SafetyInputs& x) { x.contact = Contact::Doubtful; }, &rule);
+  EXPECT_LE(t, 0.5 / SafetyParams().fault_linear_decel + kDt);
+  r.t += kDt;
+  out = r.sup.step(healthy(r.t, 0.5, 89), kDt);
+  EXPECT_EQ(out.rule, SafetyRule::Ok);
+  EXPECT_LE(out.linear, 0.8 * kDt + 1e-9);
+  EXPECT_LE(out.angular, 180 * kDeg * kDt + 1e-9);
+  // released after a doubt: still no turn, and no_hand wins over doubt
+  s = healthy(r.t, 0.5, 89);
+  s.contact = Contact::Released;
+  out = r.sup.step(s, kDt);
+  EXPECT_EQ(out.rule, SafetyRule::NoHand);
+  EXPECT_EQ(out.angular, 0.0);
 }
 
 TEST(Safety, VisionLossDegradesToStraightAndSlow) {
@@ -154,4 +187,66 @@ TEST(Safety, RefusesParametersOutsideTheSafeRanges) {
   p.degraded_max_linear = 1.0;
   EXPECT_FALSE(s.configure(p, &why));
   EXPECT_TRUE(s.configure(SafetyParams(), &why));
+}
+
+TEST(Safety, CommandsZeroUntilConfigured) {
+  SafetySupervisor s;
+  const SafetyOutput out = s.step(healthy(0.0), kDt);
+  EXPECT_EQ(out.rule, SafetyRule::Unconfigured);
+  EXPECT_EQ(out.linear, 0.0);
+  EXPECT_EQ(out.angular, 0.0);
+  SafetyParams bad;
+  bad.max_linear = 9.0;
+  EXPECT_FALSE(s.configure(bad, nullptr));
+  EXPECT_EQ(s.step(healthy(kDt), kDt).rule, SafetyRule::Unconfigured);
+}
+
+TEST(Safety, ASecondCommanderIsABadCommand) {
+  Rig r;
+  r.drive(3.0);
+  SafetyRule rule;
+  const double t = r.timeToZero([](SafetyInputs& s) { s.commanders = 2; }, &rule);
+  EXPECT_EQ(rule, SafetyRule::BadCommand);
+  EXPECT_LE(t, 0.1);
+  SafetyInputs s = healthy(r.t);
+  s.commanders = 2;
+  EXPECT_EQ(r.sup.step(s, kDt).reason, "more than one commander");
+  r.t += kDt;
+  EXPECT_EQ(r.sup.step(healthy(r.t), kDt).rule, SafetyRule::Ok);  // back to one: resumes from rest
+}
+
+TEST(Safety, TheCeilingBoundsEachLimitInItsUnsafeDirection) {
+  const SafetyParams ceiling;  // the defaults as the launch ceiling
+  EXPECT_EQ(checkCeiling(ceiling, ceiling), "");
+  SafetyParams p = ceiling;
+  p.max_linear = 0.5;  // tighter: fine
+  p.deadman_force = 5.0;
+  p.fault_linear_decel = 10.0;
+  EXPECT_EQ(checkCeiling(p, ceiling), "");
+  struct Case { const char* name; std::function<void(SafetyParams&)> loosen; };
+  const Case cases[] = {
+      {"max_linear", [](SafetyParams& x) { x.max_linear += 0.1; }},
+      {"max_reverse", [](SafetyParams& x) { x.max_reverse += 0.05; }},
+      {"max_angular", [](SafetyParams& x) { x.max_angular += 0.1; }},
+      {"linear_accel", [](SafetyParams& x) { x.linear_accel += 0.1; }},
+      {"linear_jerk", [](SafetyParams& x) { x.linear_jerk += 1.0; }},
+      {"angular_accel", [](SafetyParams& x) { x.angular_accel += 0.1; }},
+      {"deadman_hold", [](SafetyParams& x) { x.deadman_hold += 0.1; }},
+      {"ft_timeout", [](SafetyParams& x) { x.ft_timeout += 0.01; }},
+      {"vision_timeout", [](SafetyParams& x) { x.vision_timeout += 0.1; }},
+      {"base_timeout", [](SafetyParams& x) { x.base_timeout += 0.1; }},
+      {"deadman_force", [](SafetyParams& x) { x.deadman_force -= 1.0; }},
+      {"linear_decel", [](SafetyParams& x) { x.linear_decel -= 0.5; }},
+      {"fault_linear_decel", [](SafetyParams& x) { x.fault_linear_decel -= 1.0; }},
+      {"fault_angular_decel", [](SafetyParams& x) { x.fault_angular_decel -= 1.0; }},
+  };
+  for (const Case& c : cases) {
+    SafetyParams q = ceiling;
+    c.loosen(q);
+    const std::string why = checkCeiling(q, ceiling);
+    EXPECT_EQ(why.rfind(c.name, 0), 0u) << c.name << ": " << why;
+  }
+  p = ceiling;
+  p.max_linear = std::nan("");
+  EXPECT_NE(checkCeiling(p, ceiling), "");
 }

@@ -22,6 +22,18 @@ WalkerController make(SteeringLaw law) {
   return c;
 }
 
+// an input with the hand on the handle
+ControlInput held(bool handle_valid, double push, double torque, bool angle_valid, double angle) {
+  ControlInput in;
+  in.handle_valid = handle_valid;
+  in.push_force = push;
+  in.yaw_torque = torque;
+  in.angle_valid = angle_valid;
+  in.angle_deg = angle;
+  in.contact = Contact::Held;
+  return in;
+}
+
 ControlOutput run(WalkerController& c, const ControlInput& in, double seconds, double dt = 0.02) {
   ControlOutput out;
   for (double t = 0; t < seconds; t += dt) out = c.step(in, dt);
@@ -31,7 +43,7 @@ ControlOutput run(WalkerController& c, const ControlInput& in, double seconds, d
 
 TEST(WalkerController, PushGivesAdmittanceSpeed) {
   WalkerController c = make(SteeringLaw::Fuzzy);
-  ControlInput in{true, 16.0, 1.0, true, 27.17};  // 16 N push, straight posture
+  ControlInput in = held(true, 16.0, 1.0, true, 27.17);  // 16 N push, straight posture
   const ControlOutput out = run(c, in, 5.0);
   EXPECT_NEAR(out.linear, 16.0 / 32.0, 1e-6);  // DC gain 1/k_l
   EXPECT_NEAR(out.angular * kRadToDeg, 0.0, 1.0);
@@ -39,51 +51,90 @@ TEST(WalkerController, PushGivesAdmittanceSpeed) {
 
 TEST(WalkerController, FuzzyTurnsWithPosture) {
   WalkerController c = make(SteeringLaw::Fuzzy);
-  EXPECT_GT(run(c, ControlInput{true, 16.0, 6.0, true, 39.06}, 1.0).angular * kRadToDeg, 80.0);
-  EXPECT_LT(run(c, ControlInput{true, 16.0, -4.0, true, 20.34}, 1.0).angular * kRadToDeg, -80.0);
+  EXPECT_GT(run(c, held(true, 16.0, 6.0, true, 39.06), 1.0).angular * kRadToDeg, 80.0);
+  EXPECT_LT(run(c, held(true, 16.0, -4.0, true, 20.34), 1.0).angular * kRadToDeg, -80.0);
   // push-induced torque with a straight posture does not turn
-  EXPECT_NEAR(run(c, ControlInput{true, 16.0, 6.0, true, 27.17}, 1.0).angular * kRadToDeg, 0.0, 5.0);
+  EXPECT_NEAR(run(c, held(true, 16.0, 6.0, true, 27.17), 1.0).angular * kRadToDeg, 0.0, 5.0);
 }
 
 TEST(WalkerController, AdmittanceTurnsWithTorqueOnly) {
   WalkerController c = make(SteeringLaw::Admittance);
-  const ControlOutput out = run(c, ControlInput{true, 16.0, 3.0, false, 0.0}, 30.0);
+  const ControlOutput out = run(c, held(true, 16.0, 3.0, false, 0.0), 30.0);
   EXPECT_NEAR(out.angular, 3.0 / 6.0, 1e-3 / kRadToDeg);  // DC gain 1/k_a [rad/s per N m]
 }
 
 TEST(WalkerController, LimitsAndLiveSwitch) {
   WalkerController c = make(SteeringLaw::Admittance);
-  ControlOutput out = run(c, ControlInput{true, 200.0, 100.0, true, 27.0}, 5.0);
+  ControlOutput out = run(c, held(true, 200.0, 100.0, true, 27.0), 5.0);
   EXPECT_DOUBLE_EQ(out.linear, 0.6);
   EXPECT_NEAR(out.angular * kRadToDeg, 90.0, 1e-9);
   EXPECT_FALSE(out.note.empty());
-  out = run(c, ControlInput{true, -200.0, -100.0, true, 27.0}, 5.0);
+  out = run(c, held(true, -200.0, -100.0, true, 27.0), 5.0);
   EXPECT_DOUBLE_EQ(out.linear, -0.1);
   EXPECT_NEAR(out.angular * kRadToDeg, -90.0, 1e-9);
   c.setLaw(SteeringLaw::Fuzzy);
-  out = run(c, ControlInput{true, 16.0, 1.0, true, 27.17}, 1.0);
+  out = run(c, held(true, 16.0, 1.0, true, 27.17), 1.0);
   EXPECT_NEAR(out.angular * kRadToDeg, 0.0, 1.0);
   EXPECT_EQ(std::string(steeringLawName(c.law())), "fuzzy");
 }
 
 TEST(WalkerController, BadInputStopsAndNeverNaN) {
   WalkerController c = make(SteeringLaw::Fuzzy);
-  run(c, ControlInput{true, 16.0, 6.0, true, 39.06}, 2.0);
+  run(c, held(true, 16.0, 6.0, true, 39.06), 2.0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  ControlOutput out = c.step(ControlInput{true, nan, 1.0, true, 30.0}, 0.02);
+  ControlOutput out = c.step(held(true, nan, 1.0, true, 30.0), 0.02);
   EXPECT_EQ(out.linear, 0.0);
   EXPECT_EQ(out.angular, 0.0);
-  out = c.step(ControlInput{false, 16.0, 1.0, true, 30.0}, 0.02);
+  out = c.step(held(false, 16.0, 1.0, true, 30.0), 0.02);
   EXPECT_EQ(out.linear, 0.0);
   // after a stop motion resumes from rest, not from the old state
-  out = c.step(ControlInput{true, 16.0, 1.0, true, 27.17}, 0.02);
+  out = c.step(held(true, 16.0, 1.0, true, 27.17), 0.02);
   EXPECT_LT(out.linear, 0.05);
   // invalid or NaN angle: straight only
-  out = run(c, ControlInput{true, 16.0, 6.0, false, 39.06}, 1.0);
+  out = run(c, held(true, 16.0, 6.0, false, 39.06), 1.0);
   EXPECT_EQ(out.angular, 0.0);
-  out = run(c, ControlInput{true, 16.0, 6.0, true, nan}, 1.0);
+  out = run(c, held(true, 16.0, 6.0, true, nan), 1.0);
   EXPECT_EQ(out.angular, 0.0);
-  EXPECT_TRUE(std::isfinite(c.step(ControlInput{true, 16.0, 1.0, true, 27.0}, nan).linear));
+  EXPECT_TRUE(std::isfinite(c.step(held(true, 16.0, 1.0, true, 27.0), nan).linear));
+}
+
+// The controller and the supervisor agree: a doubtful contact ends the turn (not the last fuzzy value) and the
+// speed, and the laws restart from rest once the hand holds again; each such reset is counted.
+TEST(WalkerController, ContactNotHeldCommandsZeroAndResetsTheLaws) {
+  for (SteeringLaw law : {SteeringLaw::Fuzzy, SteeringLaw::Admittance}) {
+    WalkerController c = make(law);
+    ControlOutput out = run(c, held(true, 16.0, 6.0, true, 39.06), 2.0);
+    ASSERT_GT(out.angular * kRadToDeg, 20.0) << steeringLawName(law);
+    EXPECT_EQ(c.resets(), 0u);
+    for (Contact k : {Contact::Doubtful, Contact::Released}) {
+      ControlInput in = held(true, 16.0, 6.0, true, 39.06);
+      in.contact = k;
+      out = c.step(in, 0.02);
+      EXPECT_EQ(out.linear, 0.0) << contactName(k);
+      EXPECT_EQ(out.angular, 0.0) << contactName(k);
+      EXPECT_FALSE(out.note.empty());
+    }
+    EXPECT_EQ(c.resets(), 1u);  // one reset for the loss, not one per period
+    out = c.step(held(true, 16.0, 6.0, true, 39.06), 0.02);
+    EXPECT_LT(out.linear, 0.05);  // from rest
+    // the admittance turn too; the fuzzy law is a static map, and the supervisor's acceleration limit ramps it
+    if (law == SteeringLaw::Admittance) {
+      EXPECT_LT(std::fabs(out.angular) * kRadToDeg, 20.0);
+    }
+  }
+}
+
+// A gap the nodelet still calls fresh keeps the laws' state: only a stale input resets them.
+TEST(WalkerController, StateKeptWhileInputValidAndCountedWhenStale) {
+  WalkerController c = make(SteeringLaw::Admittance);
+  run(c, held(true, 16.0, 3.0, true, 27.17), 3.0);
+  const ControlOutput before = c.step(held(true, 16.0, 3.0, true, 27.17), 0.02);
+  const ControlOutput after_gap = c.step(held(true, 16.0, 3.0, true, 27.17), 0.09);  // one 90 ms period
+  EXPECT_NEAR(after_gap.angular, before.angular, 0.02 * std::fabs(before.angular));
+  EXPECT_EQ(c.resets(), 0u);
+  c.step(held(false, 16.0, 3.0, true, 27.17), 0.02);
+  c.step(held(false, 16.0, 3.0, true, 27.17), 0.02);
+  EXPECT_EQ(c.resets(), 1u);
 }
 
 TEST(WalkerController, RefusesBadParameters) {

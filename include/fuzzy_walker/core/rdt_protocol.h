@@ -73,9 +73,12 @@ class SequenceTracker {
 };
 
 /// Stamps records on the sensor's own sample clock instead of their jittery arrival: the time of ft_sequence
-/// (counted at the ADC rate) plus the smallest receive delay seen recently. The offset follows a smaller delay at
-/// once and a larger one at 0.1 % per record (clock drift); a jump of more than 0.5 s re-anchors (a sensor that
-/// restarted its counter). Stamps of one stream strictly increase. Times [s] on the caller's receive clock.
+/// (counted at the ADC rate) plus the smallest receive delay seen recently. The offset follows a smaller delay by
+/// at most half the sensor time that passed over the first records (learning the least delay), then by at most
+/// 0.1 % of it (a receive clock that stalls does not bunch the stamps), and a larger one at 0.1 % per record (clock
+/// drift); a
+/// jump of more than 0.5 s either way re-anchors (a sensor that restarted its counter, or a receive clock that
+/// was set). Between re-anchors the stamps strictly increase. Times [s] on the caller's receive clock.
 class SampleClock {
  public:
   explicit SampleClock(double ft_rate_hz = 7812.0) : ft_rate_(ft_rate_hz > 0 ? ft_rate_hz : 7812.0) {}
@@ -85,9 +88,11 @@ class SampleClock {
 
  private:
   double ft_rate_;
+  static constexpr int kLearningRecords = 100;
   bool have_{false};
   uint32_t base_{0};
-  double offset_{0}, last_{-1e300};
+  double offset_{0}, last_{-1e300}, last_sensor_{0};
+  int learning_{0};
 };
 
 }  // namespace rdt

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "fuzzy_walker/core/admittance.h"
+#include "fuzzy_walker/core/contact.h"
 #include "fuzzy_walker/core/filters.h"
 #include "fuzzy_walker/core/fuzzy_engine.h"
 
@@ -28,11 +29,12 @@ struct WalkerControllerParams {
 std::string validate(const WalkerControllerParams& p);
 
 struct ControlInput {
-  bool handle_valid{false};  // F/T sample fresh
+  bool handle_valid{false};  // F/T sample fresh (a gap up to the nodelet's handle_timeout holds the last one)
   double push_force{0.0};    // [N]
   double yaw_torque{0.0};    // [N m], positive = counter-clockwise
   bool angle_valid{false};   // abduction fresh and valid
   double angle_deg{0.0};     // [deg]
+  Contact contact{Contact::Released};  // of the handle sample: anything but Held commands zero
 };
 
 struct ControlOutput {
@@ -52,11 +54,15 @@ class WalkerController {
   const WalkerControllerParams& params() const { return params_; }
   const FuzzyEngine& engine() const { return engine_; }
 
-  /// One period of dt [s]. A stale or non-finite handle input resets the laws and commands zero. Under the
-  /// fuzzy law an invalid angle steers straight (never from the push-induced torque alone). Outputs are
-  /// always finite and within the limits.
+  /// One period of dt [s]. A stale or non-finite handle input, or a contact that is not Held, commands zero
+  /// and resets the laws (motion resumes from rest, as the safety supervisor's does: a hand that may be leaving
+  /// must not keep the last fuzzy turn rate). Under the fuzzy law an invalid angle steers straight (never from
+  /// the push-induced torque alone). Outputs are always finite and within the limits.
   ControlOutput step(const ControlInput& in, double dt);
   void reset();
+  /// How often step() has reset running laws (stale input or contact lost while they were active): under CPU
+  /// load with a hand on the handle this must stay 0.
+  unsigned long resets() const { return resets_; }
 
  private:
   WalkerControllerParams params_;
@@ -65,6 +71,8 @@ class WalkerController {
   FuzzyEngine engine_;
   SteeringLaw law_{SteeringLaw::Fuzzy};
   bool configured_{false};
+  bool running_{false};  // the laws hold state from a valid, held input
+  unsigned long resets_{0};
 };
 
 }  // namespace core

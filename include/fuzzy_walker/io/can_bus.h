@@ -1,8 +1,10 @@
 #pragma once
 // A CAN link behind an interface, so the driver runs on SocketCAN (walker, vcan) or on an in-process wire
 // (simulator, tests) unchanged. ROS-free.
+#include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -15,35 +17,53 @@ namespace io {
 
 enum class CanRead { Frame, Timeout, BusError, Closed };
 
+/// Threading contract: one thread owns the link. It alone calls open(), close() and receive() (a driver's
+/// receive thread, or the owner after joining it). send() may come from any thread at any time: it never opens or
+/// closes the link, and never writes into a descriptor that is being closed.
 class CanBus {
  public:
   virtual ~CanBus() = default;
   virtual bool open(std::string* error) = 0;
   virtual void close() = 0;
   virtual bool isOpen() const = 0;
-  /// False if the frame could not be queued (link down, buffer full); the link may then be closed.
+  /// False if the frame could not be sent (link down, buffer full). A send that finds the link gone marks it,
+  /// so that the owner's next receive() reports Closed and the owner reopens it.
   virtual bool send(const core::CanFrame& frame) = 0;
   /// Waits up to timeout_ms for one frame. BusError: an error frame arrived (bus-off, controller problems);
   /// *detail gets the kernel's error class bits. Closed: the link is gone and must be reopened.
   virtual CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) = 0;
 };
 
-/// Raw SocketCAN socket on `interface` (e.g. can0, vcan0). The kernel filter admits `filter_id`/`filter_mask`
-/// (default: the base's feedback block 0x200-0x3FF) and error frames are enabled.
+/// Opens the link: a bound, filtered socket that reads and writes whole `struct can_frame`s, or -1 with *error.
+using CanSocketOpener = std::function<int(const std::string& interface, uint32_t filter_id, uint32_t filter_mask,
+                                          std::string* error)>;
+/// A raw SocketCAN socket on `interface` whose kernel filter admits filter_id/filter_mask (standard data frames)
+/// and error frames.
+int openSocketCan(const std::string& interface, uint32_t filter_id, uint32_t filter_mask, std::string* error);
+
+/// Raw SocketCAN on `interface` (e.g. can0, vcan0); by default the filter admits the base's feedback block
+/// 0x200-0x3FF. The descriptor has one owner (the thread that calls open/close/receive); send() writes under the
+/// same lock that close() takes, so a frame can never go into a descriptor number that has been closed and
+/// reused, and a failed send only marks the link down. `opener` is injectable so the ownership can be tested on
+/// a machine without AF_CAN (a socketpair standing in for the bus).
 class SocketCanBus : public CanBus {
  public:
-  explicit SocketCanBus(std::string interface, uint32_t filter_id = 0x200, uint32_t filter_mask = 0x600);
+  explicit SocketCanBus(std::string interface, uint32_t filter_id = 0x200, uint32_t filter_mask = 0x600,
+                        CanSocketOpener opener = openSocketCan);
   ~SocketCanBus() override;
   bool open(std::string* error) override;
   void close() override;
-  bool isOpen() const override { return fd_ >= 0; }
+  bool isOpen() const override;
   bool send(const core::CanFrame& frame) override;
-  CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail) override;
+  CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
 
  private:
   std::string interface_;
   uint32_t filter_id_, filter_mask_;
+  CanSocketOpener opener_;
+  mutable std::mutex mutex_;  // held by send() while it writes, and by open()/close() while they change fd_
   int fd_{-1};
+  std::atomic<bool> link_lost_{false};  // a send found the interface gone: the owner reopens
 };
 
 /// A wire joining any number of in-process endpoints: a frame sent on one arrives at every other one.
@@ -73,7 +93,7 @@ class InProcessBus : public CanBus {
   void close() override;
   bool isOpen() const override;
   bool send(const core::CanFrame& frame) override;
-  CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail) override;
+  CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
 
  private:
   std::shared_ptr<InProcessWire> wire_;

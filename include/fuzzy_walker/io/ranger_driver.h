@@ -30,6 +30,7 @@ struct RangerStatus {
   unsigned long frames_sent{0}, send_failures{0}, frames_received{0}, unknown_ids{0}, bad_dlc{0}, bus_errors{0};
   unsigned long zero_frames_timeout{0}, rejected_commands{0}, reenables_sent{0}, fell_out_of_can_mode{0};
   unsigned long held_spot_turns{0}, limited_turns{0};
+  unsigned long immediate_stops{0};  // 0x111 sent at once, between ticks, because a turn or the motion ended
   core::RangerFeedback feedback;
 };
 
@@ -37,6 +38,9 @@ class RangerDriver {
  public:
   RangerDriver(CanBus& bus, const RangerDriverConfig& config);
   /// Latest command: v [m/s], omega [rad/s]. Non-finite values are rejected and counted (zero is sent instead).
+  /// A command that ends the turn (omega 0) or all motion (zero, or rejected) after a frame that had it goes out
+  /// at once, not at the next tick: up to a send period (20 ms) sooner, which at 0.5 m/s and 60 deg/s is 1 cm
+  /// and 1.2 deg less after a user lets go.
   void setCommand(double v, double omega, double now);
   /// One send period: 0x421 while the base is not in CAN mode (rate-limited), 0x141 when a mode change is due
   /// and the base is stopped, then 0x111 (zero if the command is stale, rejected, or the mode is not settled).
@@ -54,6 +58,8 @@ class RangerDriver {
 
  private:
   bool stopped() const;
+  bool modeOk(uint8_t mode) const;
+  void sendMotion(const core::AckermannCommand& cmd);
   CanBus& bus_;
   RangerDriverConfig config_;
   mutable std::mutex mutex_;
@@ -61,6 +67,7 @@ class RangerDriver {
   bool cmd_valid_{false};
   double last_system_{-1e9}, last_reenable_{-1e9}, last_mode_cmd_{-1e9}, last_bus_error_{-1e9};
   bool mode_known_{false}, was_can_mode_{false};
+  bool last_sent_moving_{false}, last_sent_turning_{false};  // what the last 0x111 commanded
   std::string inhibited_;
   double hold_until_{-1e9};
   RangerStatus st_;

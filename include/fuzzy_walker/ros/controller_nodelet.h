@@ -17,6 +17,8 @@
 #include "fuzzy_walker/core/reconfigure_guard.h"
 #include "fuzzy_walker/core/step_scheduler.h"
 #include "fuzzy_walker/core/walker_controller.h"
+#include "fuzzy_walker/ros/conversions.h"
+#include "fuzzy_walker/ros/guard_clock.h"
 
 namespace fuzzy_walker {
 
@@ -26,7 +28,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   /// Builds the core configuration from `c`; false with the reason if it is inconsistent.
   virtual bool apply(const Config& c, std::string* why) = 0;
   /// Adds what the derived controller knows (e.g. the abduction) to the input of this period.
-  virtual void complete(core::ControlInput* /*in*/, const ros::Time& /*now*/) {}
+  /// `now` is on the guard clock (guard_clock.h).
+  virtual void complete(core::ControlInput* /*in*/, double /*now*/) {}
   virtual std::string commandTopic() const = 0;
   virtual std::string stateTopic() const = 0;
 
@@ -35,7 +38,9 @@ class ControllerNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     pnh.param("rate", rate_, 50.0);
-    pnh.param("handle_timeout", handle_timeout_, 0.05);
+    // A gap in the F/T input up to handle_timeout holds the last sample and keeps the laws' state (a stall of
+    // the machine, a late packet); a longer one is a fault: zero and the laws reset (core::WalkerController).
+    pnh.param("handle_timeout", handle_timeout_, 0.1);
     if (!std::isfinite(rate_) || rate_ < 1.0 || rate_ > 1000.0 || !std::isfinite(handle_timeout_) || handle_timeout_ <= 0.0) {
       NODELET_FATAL("%s: rate must be in [1, 1000] Hz and handle_timeout > 0 s; not starting", getName().c_str());
       return;
@@ -46,7 +51,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     server_ = std::make_shared<dynamic_reconfigure::Server<Config>>(config_mutex_, getPrivateNodeHandle());
     server_->setCallback([this](Config& c, uint32_t) { reconfigure(c); });
     handle_sub_ = nh.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate_), &ControllerNodelet::tick, this);
+    timer_.start(nh, 1.0 / rate_, [this] { tick(); });
     // the Control entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("controller");
@@ -72,6 +77,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     d.add("handle_valid", last_handle_valid_);
     d.add("angle_valid", last_angle_valid_);
     d.add("note", last_note_);
+    d.add("law_resets", controller_.resets());
   }
 
   // An inconsistent set is refused whole and the configuration in force reported back (core::ReconfigureGuard).
@@ -86,26 +92,31 @@ class ControllerNodelet : public nodelet::Nodelet {
   void handleCb(const HandleInput::ConstPtr& msg) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     handle_ = msg;
-    const ros::Time now = ros::Time::now();
+    const double now = guardNow();
     handle_received_ = now;
-    if (scheduler_->onSample(now.toSec())) step(now);
+    if (scheduler_->onSample(now)) step(now);
   }
 
   // The timer is the watchdog: once samples have stopped for a period it steps on every tick (the core then
   // commands zero), so the base keeps getting commands at the configured rate.
-  void tick(const ros::TimerEvent&) {
+  void tick() {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
-    const ros::Time now = ros::Time::now();
-    if (scheduler_->onTimer(now.toSec())) step(now);
+    const double now = guardNow();
+    if (scheduler_->onTimer(now)) step(now);
   }
 
-  void step(const ros::Time& now) {
-    const double dt = scheduler_->step(now.toSec());
+  // A handle sample is fresh within handle_timeout of its arrival, on the guard clock, so neither a wall-clock
+  // step nor a stall longer than that makes old input count; a negative age (the clock went back under a
+  // simulated clock) is no fresher.
+  void step(double now) {
+    const double dt = scheduler_->step(now);
     core::ControlInput in;
-    in.handle_valid = handle_ && guard_.applied() && (now - handle_received_).toSec() <= handle_timeout_;
+    const double age = now - handle_received_;
+    in.handle_valid = handle_ && guard_.applied() && age >= 0.0 && age <= handle_timeout_;
     if (in.handle_valid) {
       in.push_force = handle_->push_force;
       in.yaw_torque = handle_->yaw_torque;
+      in.contact = contactOf(*handle_);
     }
     complete(&in, now);
     const core::ControlOutput out = controller_.step(in, dt);
@@ -116,7 +127,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
     geometry_msgs::TwistStamped::Ptr cmd(new geometry_msgs::TwistStamped);
     // stamped with the newest sensor sample behind it, so downstream can tell how old the command's data is
-    cmd->header.stamp = in.handle_valid && !handle_->header.stamp.isZero() ? handle_->header.stamp : now;
+    cmd->header.stamp = in.handle_valid && !handle_->header.stamp.isZero() ? handle_->header.stamp : ros::Time::now();
     cmd->header.frame_id = base_frame_;
     cmd->twist.linear.x = out.linear;
     cmd->twist.angular.z = out.angular;
@@ -136,12 +147,14 @@ class ControllerNodelet : public nodelet::Nodelet {
     s->linear_x = out.linear;
     s->angular_z_dps = out.angular * 180.0 / M_PI;  // the state message is read by people: deg/s
     s->note = out.note;
+    s->contact = static_cast<uint8_t>(in.contact);
+    s->resets = static_cast<uint32_t>(controller_.resets());
     state_pub_.publish(ControllerState::ConstPtr(s));
   }
 
   core::WalkerController controller_;
   std::string base_frame_;
-  double rate_{50.0}, handle_timeout_{0.05};
+  double rate_{50.0}, handle_timeout_{0.1};
   boost::recursive_mutex config_mutex_;
 
  private:
@@ -149,10 +162,10 @@ class ControllerNodelet : public nodelet::Nodelet {
   core::ReconfigureGuard<Config> guard_{Config::__getDefault__()};
   std::unique_ptr<core::StepScheduler> scheduler_;
   HandleInput::ConstPtr handle_;
-  ros::Time handle_received_;
+  double handle_received_{0.0};
   ros::Publisher cmd_pub_, state_pub_;
   ros::Subscriber handle_sub_;
-  ros::Timer timer_;
+  GuardTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::SteadyTimer diag_timer_;
   ros::SteadyTime last_diag_;

@@ -1,16 +1,27 @@
 #pragma once
 // Glue between ROS messages / reconfigure configs and the ROS-free core.
+#include <fuzzy_walker/HandleInput.h>
 #include <fuzzy_walker/Skeleton.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "fuzzy_walker/core/body18.h"
+#include "fuzzy_walker/core/contact.h"
 #include "fuzzy_walker/core/fuzzy_engine.h"
 #include "fuzzy_walker/core/user_profile.h"
 #include "fuzzy_walker/core/walker_controller.h"
 
 namespace fuzzy_walker {
+
+/// HandleInput's contact as the core's; a value that is none of the CONTACT_* constants is doubt.
+inline core::Contact contactOf(const HandleInput& h) {
+  switch (h.contact) {
+    case HandleInput::CONTACT_HELD: return core::Contact::Held;
+    case HandleInput::CONTACT_RELEASED: return core::Contact::Released;
+    default: return core::Contact::Doubtful;
+  }
+}
 
 /// Joints whose message is flagged invalid or has a non-finite coordinate are invalid in the core skeleton.
 core::Skeleton3 toCore(const Skeleton& msg);

@@ -167,6 +167,9 @@ class VirtualUser:
             envelope = max(0.0, 1.0 - (t - self.finished_at) / ramp)
         gait = 1.0 + self.p["gait_amplitude"] * math.sin(2.0 * math.pi * self.p["gait_frequency"] * elapsed + self.gait_phase)
         push = self.push * envelope * gait
+        lean_gait = 1.0 + self.p["lean_gait_amplitude"] * math.sin(
+            2.0 * math.pi * self.p["gait_frequency"] * elapsed + self.gait_phase)
+        lean = self.p["lean_force"] * envelope * lean_gait
 
         direction, self.phase_state = self.course.phase(s_true, yaw, self.phase_state)
 
@@ -215,6 +218,7 @@ class VirtualUser:
             self.correction = 0.0
         return {
             "push_force": push,
+            "vertical_load": lean,
             "wrist_torque": wrist,
             "unintended_torque": tau_u,
             "handle_torque": tau_u + wrist,
