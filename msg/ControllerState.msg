@@ -4,7 +4,8 @@ string controller              # "fuzzy" or "admittance": the steering law in fo
 bool handle_valid              # F/T input fresh
 bool angle_valid               # abduction fresh and valid (fuzzy law only)
 float64 push_force             # [N]
-float64 yaw_torque             # [N m] filtered torque given to the steering law
+float64 yaw_torque             # [N m] filtered torque given to the steering law (the torque_source's)
+string torque_source           # "sensor" or "grip": which HandleInput torque the steering law reads
 float64 angle_deg              # [deg] abduction given to the fuzzy law
 float64[9] rule_activation     # fuzzy rule strengths, [angle Low, Middle, High] x [torque Negative, Neutral, Positive]
 float64[5] steer_strength      # aggregated strength of Sharp Right, Gentle Right, Straight, Gentle Left, Sharp Left

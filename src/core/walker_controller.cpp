@@ -15,6 +15,14 @@ bool parseSteeringLaw(const std::string& text, SteeringLaw* law) {
 
 const char* steeringLawName(SteeringLaw law) { return law == SteeringLaw::Fuzzy ? "fuzzy" : "admittance"; }
 
+bool parseTorqueSource(const std::string& text, TorqueSource* source) {
+  if (text == "sensor") { *source = TorqueSource::Sensor; return true; }
+  if (text == "grip") { *source = TorqueSource::Grip; return true; }
+  return false;
+}
+
+const char* torqueSourceName(TorqueSource source) { return source == TorqueSource::Grip ? "grip" : "sensor"; }
+
 std::string validate(const WalkerControllerParams& p) {
   std::string why = validate(p.linear);
   if (!why.empty()) return "linear admittance: " + why;
@@ -25,6 +33,8 @@ std::string validate(const WalkerControllerParams& p) {
   else if (!std::isfinite(p.max_linear) || p.max_linear < 0.0) w << "max_linear must be finite and >= 0";
   else if (!std::isfinite(p.max_reverse) || p.max_reverse < 0.0) w << "max_reverse must be finite and >= 0";
   else if (!std::isfinite(p.max_angular) || p.max_angular < 0.0) w << "max_angular must be finite and >= 0";
+  else if (p.torque_source != TorqueSource::Sensor && p.torque_source != TorqueSource::Grip)
+    w << "torque_source must be sensor or grip";
   return w.str();
 }
 
@@ -40,6 +50,8 @@ bool WalkerController::configure(const WalkerControllerParams& params, const Fuz
   angular_.setParams(params.angular);
   if (!configured_ || static_cast<std::size_t>(params.torque_window) != torque_filter_.window())
     torque_filter_.setWindow(static_cast<std::size_t>(params.torque_window));
+  else if (params.torque_source != params_.torque_source)
+    torque_filter_.reset();  // the window must not average the two sources' torques into one
   params_ = params;
   configured_ = true;
   if (error) error->clear();
@@ -58,7 +70,8 @@ ControlOutput WalkerController::step(const ControlInput& in, double dt) {
     out.note = "not configured";
     return out;
   }
-  const bool input_ok = in.handle_valid && std::isfinite(in.push_force) && std::isfinite(in.yaw_torque);
+  const double torque = params_.torque_source == TorqueSource::Grip ? in.grip_torque : in.yaw_torque;
+  const bool input_ok = in.handle_valid && std::isfinite(in.push_force) && std::isfinite(torque);
   if (!input_ok || in.contact != Contact::Held) {
     if (running_) ++resets_;
     running_ = false;
@@ -67,7 +80,7 @@ ControlOutput WalkerController::step(const ControlInput& in, double dt) {
     return out;
   }
   running_ = true;
-  torque_filter_.add(in.yaw_torque);
+  torque_filter_.add(torque);
   out.torque_filtered = torque_filter_.value();
   const double v = linear_.step(in.push_force, dt);
   out.linear = std::max(-params_.max_reverse, std::min(params_.max_linear, v));

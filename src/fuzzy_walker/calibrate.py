@@ -2,10 +2,14 @@
 """Derive a user's fuzzy thresholds from a recorded Experiment-1 session (conventional controller).
 
   rosrun fuzzy_walker calibrate SESSION.bag [SESSION2.bag ...] --side right --out user6.yaml
+  rosrun fuzzy_walker calibrate SESSION.bag --side right --out user6.yaml --width-rule spread --torque-source grip
 
 The bag(s) need /intent/abduction, /ft/handle and /base/odom (record them with
 `rosbag record /intent/abduction /ft/handle /base/odom` while the participant walks the courses). Any length,
-any number of trials, gaps allowed. Prints the paper's Tables I and II for the session and writes the profile.
+any number of trials, gaps allowed. Prints the paper's Tables I and II for the session, the terms of both
+calibrations (the paper's: sensor torque, widths a third of the gap; the improved: grip torque, widths from the
+spread) with how often straight walking would have fired Low or High over Middle under each, and writes the
+profile of the chosen rule and torque input (default the paper's).
 The bags are only read. Exit status: 0 written, 2 bad usage, 3 the recording cannot calibrate (message says why).
 """
 import argparse
@@ -13,7 +17,7 @@ import os
 import sys
 
 from fuzzy_walker import analysis
-from fuzzy_walker.report import format_table1, format_table2
+from fuzzy_walker.report import format_table1, format_table2, format_terms
 
 
 def main(argv=None):
@@ -22,6 +26,10 @@ def main(argv=None):
     ap.add_argument("--side", choices=("right", "left"), required=True, help="the working arm")
     ap.add_argument("--out", required=True, help="profile YAML to write (config/users/ format)")
     ap.add_argument("--force", action="store_true", help="overwrite --out if it exists")
+    ap.add_argument("--width-rule", choices=analysis.WIDTH_RULES, default="paper",
+                    help="term widths: a third of the gap (paper) or from the directions' spread (spread)")
+    ap.add_argument("--torque-source", choices=analysis.TORQUE_SOURCES, default="sensor",
+                    help="the torque the terms are on: the sensor's (paper) or the hand's own at its grip")
     for k, v in analysis.DEFAULTS.items():
         ap.add_argument("--" + k.replace("_", "-"), type=type(v), default=v, help="analysis parameter (default %s)" % v)
     a = ap.parse_args(argv)
@@ -47,7 +55,7 @@ def main(argv=None):
             else:  # sessions in several bags: their times do not overlap, so they concatenate
                 merged = {k: tuple(analysis.np.concatenate([merged[k][i], series[k][i]]) for i in (0, 1)) for k in merged}
         result = analysis.analyse(merged, side=a.side, params=params)
-        prof = analysis.profile_from(result)
+        prof = analysis.profile_from(result, a.width_rule, a.torque_source)
     except analysis.AnalysisError as e:
         print("calibrate: %s" % e, file=sys.stderr)
         return 3
@@ -58,9 +66,10 @@ def main(argv=None):
         "%s %.0f deg" % (t["type"], t["turned_deg"]) for t in result["trials"])))
     print(format_table1({"session": result}))
     print(format_table2({"session": result}))
+    print(format_terms({"session": result}))
     tmp = out + ".tmp"
     with open(tmp, "w") as f:
-        f.write(analysis.profile_yaml(prof, ", ".join(os.path.basename(b) for b in a.bags)))
+        f.write(analysis.profile_yaml(prof, ", ".join(os.path.basename(b) for b in a.bags), a.width_rule))
     os.replace(tmp, out)
     print("calibrate: wrote %s" % a.out)
     return 0

@@ -96,34 +96,87 @@ def table3_entry(trials, direction):
     return {"mean": float(v.mean()), "sd": float(v.std(ddof=1)), "abs": float(np.abs(v).mean()), "n": int(len(v))}
 
 
-def format_table3(t3):
-    rows = ["**Table III.** Wrist torque [N m] of the right hand, μ ± σ, conventional (CC) vs proposed (PC) "
-            "controller; |τ| is the mean magnitude and the reduction is 1 − |τ|PC / |τ|CC.", "",
-            "| User | L-CC | L-PC | S-CC | S-PC | R-CC | R-PC | reduction L / S / R |",
-            "|---|---|---|---|---|---|---|---|"]
+def _reduction(cc, pc):
+    return 100.0 * (1.0 - pc["abs"] / cc["abs"]) if cc["abs"] > 0 and np.isfinite(pc["abs"]) else float("nan")
+
+
+def _pct(v):
+    return "%.1f %%" % v if np.isfinite(v) else "n/a"
+
+
+def format_table3(t3, ctrls=("CC", "PC")):
+    """t3: {user: {(direction, controller): table3_entry}}; ctrls: CC first, then the fuzzy variants."""
+    pcs = ctrls[1:]
+    head = ["%s-%s" % (d, c) for d in "LSR" for c in ctrls]
+    rows = ["**Table III.** Wrist torque [N m] of the right hand, μ ± σ, conventional (CC) vs %s; |τ| is the "
+            "mean magnitude and the reduction is 1 − |τ|PC / |τ|CC, per direction L / S / R." % ", ".join(pcs), "",
+            "| User | %s | %s |" % (" | ".join(head), " | ".join("reduction %s" % c for c in pcs)),
+            "|---|%s" % ("---|" * (len(head) + len(pcs)))]
     for user, e in t3.items():
-        cells, red = [], []
-        for dname in "LSR":
-            cc, pc = e[(dname, "CC")], e[(dname, "PC")]
-            cells += [_ms((cc["mean"], cc["sd"])), _ms((pc["mean"], pc["sd"]))]
-            red.append("%.1f %%" % (100.0 * (1.0 - pc["abs"] / cc["abs"])) if cc["abs"] > 0 and np.isfinite(pc["abs"]) else "n/a")
-        rows.append("| %s | %s | %s |" % (user, " | ".join(cells), " / ".join(red)))
+        cells = [_ms((e[(d, c)]["mean"], e[(d, c)]["sd"])) for d in "LSR" for c in ctrls]
+        red = [" / ".join(_pct(_reduction(e[(d, "CC")], e[(d, c)])) for d in "LSR") for c in pcs]
+        rows.append("| %s | %s | %s |" % (user, " | ".join(cells), " | ".join(red)))
     return "\n".join(rows) + "\n"
 
 
-def format_motion(metrics):
-    rows = ["**Motion.** Per task, mean over repetitions: completion time [s], mean and max |path error| [m], "
+def format_motion(metrics, ctrls=("CC", "PC")):
+    rows = ["**Motion.** Per task, mean over repetitions: completion time [s], mean / max |path error| [m], "
             "sd of the commanded yaw rate (cmd/safe) [deg/s].", "",
-            "| User | Task | CC time | PC time | CC path error mean / max | PC path error mean / max | "
-            "CC yaw-rate sd | PC yaw-rate sd |", "|---|---|---|---|---|---|---|---|"]
+            "| User | Task | %s | %s | %s |" % (" | ".join("%s time" % c for c in ctrls),
+                                               " | ".join("%s path error" % c for c in ctrls),
+                                               " | ".join("%s yaw-rate sd" % c for c in ctrls)),
+            "|---|---|%s" % ("---|" * (3 * len(ctrls)))]
     for (user, task), m in metrics.items():
         def g(c, k, fmt="%.2f"):
             v = m.get(c, {}).get(k, float("nan"))
             return fmt % v if np.isfinite(v) else "n/a"
-        rows.append("| %s | %s | %s | %s | %s / %s | %s / %s | %s | %s |" % (
-            user, task, g("CC", "time", "%.1f"), g("PC", "time", "%.1f"), g("CC", "err"), g("CC", "err_max"),
-            g("PC", "err"), g("PC", "err_max"), g("CC", "yaw_sd", "%.1f"), g("PC", "yaw_sd", "%.1f")))
+        rows.append("| %s | %s | %s | %s | %s |" % (
+            user, task, " | ".join(g(c, "time", "%.1f") for c in ctrls),
+            " | ".join("%s / %s" % (g(c, "err"), g(c, "err_max")) for c in ctrls),
+            " | ".join(g(c, "yaw_sd", "%.1f") for c in ctrls)))
     return "\n".join(rows) + "\n"
+
+
+# The issue's targets for the improved controller against CC, per virtual user
+PATH_MARGIN = 0.05  # [m]
+S_R_REDUCTION = 80.0  # [%]
+
+
+def targets(t3, motion, incomplete_by_user, users, ctrl):
+    """[(target, user, met, figure)] of `ctrl` against CC: every trial completes; mean path error no worse than
+    CC's + PATH_MARGIN in every task; |wrist torque| reduced by >= S_R_REDUCTION for S and R and > 0 for L;
+    yaw-rate sd on S lower than CC's."""
+    out = []
+    for u in users:
+        n = incomplete_by_user.get((u, ctrl), 0)
+        out.append(("every trial completes", u, n == 0, "%d not completed" % n))
+        worst = None
+        for (uu, task), m in motion.items():
+            if uu != u or ctrl not in m or "CC" not in m:
+                continue
+            excess = m[ctrl]["err"] - m["CC"]["err"]
+            if worst is None or excess > worst[0]:
+                worst = (excess, task, m[ctrl]["err"], m["CC"]["err"])
+        out.append(("path error <= CC + %.2f m" % PATH_MARGIN, u, worst is not None and worst[0] <= PATH_MARGIN,
+                    "n/a" if worst is None else "worst %s: %.2f vs CC %.2f m" % (worst[1], worst[2], worst[3])))
+        for d, need in (("S", S_R_REDUCTION), ("R", S_R_REDUCTION), ("L", 0.0)):
+            r = _reduction(t3[u][(d, "CC")], t3[u][(d, ctrl)]) if (d, ctrl) in t3.get(u, {}) else float("nan")
+            ok = np.isfinite(r) and (r >= need if need > 0 else r > 0)
+            out.append(("%s |wrist torque| reduced %s" % (d, ">= %.0f %%" % need if need > 0 else "> 0"), u, bool(ok),
+                        _pct(r)))
+        m = motion.get((u, "S"), {})
+        a, b = m.get(ctrl, {}).get("yaw_sd", float("nan")), m.get("CC", {}).get("yaw_sd", float("nan"))
+        out.append(("S yaw-rate sd below CC's", u, bool(np.isfinite(a) and np.isfinite(b) and a < b),
+                    "%.1f vs CC %.1f deg/s" % (a, b)))
+    return out
+
+
+def format_targets(rows, ctrl):
+    lines = ["**Targets** of %s against CC, per virtual user." % ctrl, "",
+             "| Target | User | met | figure |", "|---|---|---|---|"]
+    for target, u, met, fig in rows:
+        lines.append("| %s | %s | %s | %s |" % (target, u, "yes" if met else "**no**", fig))
+    return "\n".join(lines) + "\n"
 
 
 def motion_metrics(trials):
@@ -184,15 +237,20 @@ def format_safety(fractions, stops=None):
     for (user, ctrl), f in fractions.items():
         s = stops.get((user, ctrl), [])
         rows.append("| %s | %s | %s | %s |" % (
-            user, "1 (CC)" if ctrl == "CC" else "2 (PC)", ", ".join("%s %.1f %%" % (k, 100 * v) for k, v in f.items()),
+            user, "1 (CC)" if ctrl == "CC" else "2 (%s)" % ctrl, ", ".join("%s %.1f %%" % (k, 100 * v) for k, v in f.items()),
             "none" if not s else "; ".join("%s rep %d at %.1f s: %s" % x for x in s)))
     return "\n".join(rows) + "\n"
 
 
 # ------------------------------------------------------------------ figures
 
+CTRL_ORDER = ["CC", "PC", "PC-paper", "PC-improved", "PC-grip", "PC-spread"]
+COLOURS = {"CC": "tab:red", "PC": "tab:blue", "PC-paper": "tab:blue", "PC-improved": "tab:green",
+           "PC-grip": "tab:orange", "PC-spread": "tab:purple"}
+
+
 def plot_task(out_dir, task, per_user, what):
-    """per_user: {user: {'CC': trial, 'PC': trial}} (first repetition). what: heading | torque | path."""
+    """per_user: {user: {controller: trial}} (first repetition). what: heading | torque | path."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -200,11 +258,9 @@ def plot_task(out_dir, task, per_user, what):
     users = sorted(per_user)
     fig, axes = plt.subplots(1, len(users), figsize=(3.2 * len(users), 3.0), squeeze=False)
     for ax, u in zip(axes[0], users):
-        for c, style in (("CC", "tab:red"), ("PC", "tab:blue")):
-            d = per_user[u].get(c)
-            if d is None:
-                continue
-            label = "conventional (CC)" if c == "CC" else "proposed fuzzy (PC)"
+        for c, d in sorted(per_user[u].items(), key=lambda kv: CTRL_ORDER.index(kv[0]) if kv[0] in CTRL_ORDER else 99):
+            style = COLOURS.get(c, "tab:gray")
+            label = {"CC": "conventional (CC)"}.get(c, c)
             if what == "heading":
                 ax.plot(d["t"], np.degrees(np.unwrap(d["yaw"])), color=style, label=label)
                 ax.set_ylabel("heading [deg]")
@@ -231,3 +287,96 @@ def plot_task(out_dir, task, per_user, what):
     fig.savefig(os.path.join(out_dir, name), dpi=90)
     plt.close(fig)
     return name
+
+
+# ------------------------------------------------------------------ calibrations side by side
+
+CALIBRATIONS = (("paper", "sensor"), ("spread", "grip"))  # the paper's, the improved one
+
+
+def format_terms(results, calibrations=CALIBRATIONS):
+    """The terms each calibration gives from Experiment-1 analyses ({user: result}), as centre / width, and how
+    often that session's straight walking would have fired Low or High more strongly than Middle under them."""
+    from . import analysis
+    rows = ["**Terms.** Centre / width of each calibration's terms (angles [deg], torques [N m]) and how often "
+            "Experiment-1 straight walking would have had Low or High stronger than Middle under them.", "",
+            "| User | widths | torque | Low | Middle | High | Negative | Neutral | Positive | straight as Low / High |",
+            "|---|---|---|---|---|---|---|---|---|---|"]
+    for user, result in results.items():
+        for rule, source in calibrations:
+            try:
+                p = analysis.profile_from(result, rule, source)
+            except analysis.AnalysisError as e:
+                rows.append("| %s | %s | %s | refused: %s |||||||" % (user, rule, source, e))
+                continue
+            cw = lambda k: "%.2f / %.2f" % (p[k + "_center"], p[k + "_width"])  # noqa: E731
+            lo, hi = analysis.straight_misfires(result, p)
+            rows.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s / %s |" % (
+                user, rule, source, cw("angle_low"), cw("angle_middle"), cw("angle_high"), cw("torque_negative"),
+                cw("torque_neutral"), cw("torque_positive"), _pct(100 * lo), _pct(100 * hi)))
+    return "\n".join(rows) + "\n"
+
+
+# ------------------------------------------------------------------ several seeds
+
+def _msd(values, fmt="%.2f"):
+    v = np.array([x for x in values if x is not None and np.isfinite(x)], dtype=float)
+    if len(v) == 0:
+        return "n/a"
+    return (fmt + " ± " + fmt) % (v.mean(), v.std(ddof=1) if len(v) > 1 else 0.0)
+
+
+def aggregate(summaries):
+    """Per (user, controller), over the runs' summary.json dicts (one per seed): lists of the per-seed figures."""
+    out = {}
+    for s in summaries:
+        ctrls = s["controllers"]
+        per_trial = len(s["tasks"]) * s["repetitions"]
+        for u in s["users"]:
+            t3 = s["table3"].get(str(u), s["table3"].get(u, {}))
+            for c in ctrls:
+                a = out.setdefault((u, c), {"reduction": {d: [] for d in "LSR"}, "err": [], "err_max": [], "time": [],
+                                            "yaw_sd_S": [], "yaw_sd": [], "completed": 0, "trials": 0, "ok": [],
+                                            "rules": {}, "targets_missed": []})
+                if c != "CC":
+                    for d in "LSR":
+                        cc, pc = t3.get("%s-CC" % d), t3.get("%s-%s" % (d, c))
+                        a["reduction"][d].append(_reduction(cc, pc) if cc and pc else float("nan"))
+                cells = [s["motion"][k][c] for k in s["motion"] if k.split("-", 1)[0] == str(u) and c in s["motion"][k]]
+                a["err"].append(np.mean([m["err"] for m in cells]) if cells else float("nan"))
+                a["err_max"].append(max(m["err_max"] for m in cells) if cells else float("nan"))
+                a["time"].append(np.nanmean([m["time"] for m in cells]) if cells else float("nan"))
+                a["yaw_sd"].append(np.nanmean([m["yaw_sd"] for m in cells]) if cells else float("nan"))
+                s_cell = s["motion"].get("%s-S" % u, {}).get(c)
+                a["yaw_sd_S"].append(s_cell["yaw_sd"] if s_cell else float("nan"))
+                a["trials"] += per_trial
+                a["completed"] += per_trial - s.get("not_completed_by", {}).get("%s-%s" % (u, c), 0)
+                sf = s["safety"].get("%s-%s" % (u, c), {})
+                a["ok"].append(100.0 * sf.get("ok", float("nan")))
+                for rule, f in sf.items():
+                    a["rules"].setdefault(rule, []).append(100.0 * f)
+                for row in s.get("targets", {}).get(c, []):
+                    if row["user"] == u and not row["met"]:
+                        a["targets_missed"].append("seed %s: %s (%s)" % (s.get("seed"), row["target"], row["figure"]))
+    return out
+
+
+def format_seeds(agg, seeds):
+    rows = ["**Over seeds %s** (mean ± sd over seeds): |wrist torque| reduction against CC per direction [%%], "
+            "mean and max |path error| [m], trials completed, completion time [s], commanded yaw-rate sd on S and "
+            "over all tasks [deg/s], and the share of time the safety supervisor said ok [%%] (the other rules "
+            "beside it)." % ", ".join(map(str, seeds)), "",
+            "| User | Controller | reduction L | reduction S | reduction R | path error mean | path error max | "
+            "completed | time | yaw-rate sd S | yaw-rate sd | safety |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for (u, c), a in sorted(agg.items(), key=lambda kv: (kv[0][0], CTRL_ORDER.index(kv[0][1])
+                                                        if kv[0][1] in CTRL_ORDER else 99)):
+        red = ["—" if c == "CC" else _msd(a["reduction"][d], "%.1f") for d in "LSR"]
+        others = ", ".join("%s %s" % (r, _msd(v, "%.1f")) for r, v in sorted(a["rules"].items()) if r != "ok")
+        rows.append("| %s | %s | %s | %s | %s | %s/%s | %s | %s | %s | ok %s%s |" % (
+            u, c, " | ".join(red), _msd(a["err"]), _msd(a["err_max"]), a["completed"], a["trials"],
+            _msd(a["time"], "%.1f"), _msd(a["yaw_sd_S"], "%.1f"), _msd(a["yaw_sd"], "%.1f"), _msd(a["ok"], "%.1f"),
+            "; " + others if others else ""))
+    missed = [(u, c, m) for (u, c), a in sorted(agg.items(), key=lambda kv: str(kv[0])) for m in a["targets_missed"]]
+    rows += ["", "Targets missed: " + ("none." if not missed else "")]
+    rows += ["- user %s, %s, %s" % x for x in missed]
+    return "\n".join(rows) + "\n"

@@ -2,17 +2,19 @@
 """Simulated walker trials reproducing the paper's two experiments, end to end, on the real stack.
 
   rosrun fuzzy_walker trial [--full] [--users 1,2,3,4,5] [--tasks S,SL,SR] [--reps N] [--speed X]
-                            [--seed N] [--out-root DIR] [--rviz]
+                            [--seed N | --seeds 1,2,3] [--variants PC-paper,PC-improved] [--out-root DIR] [--rviz]
 
 Starts its own ROS master and launch/sim_trial.launch (simulated Axia80 over RDT/UDP read by the FtDriver
 nodelet, simulated Ranger Mini V3 on the in-process CAN wire behind the RangerBase nodelet, the whole walker
 graph in one manager), owns /clock and advances it `--speed` times faster than real time, and plays the
 virtual one-handed users (fuzzy_walker.sim.model) and the camera (fuzzy_walker.sim.camera).
 1. Experiment 1: conventional controller, each user x task x repetition, one rosbag per user;
-2. analysis as in the paper (fuzzy_walker.analysis, the same code as `calibrate`): Tables I and II and the
-   thresholds, written as config/users-style YAML;
-3. Experiment 2: the fuzzy controller with those thresholds, same tasks;
-4. report.md with Tables I-III, motion metrics and PNG figures.
+2. analysis as in the paper (fuzzy_walker.analysis, the same code as `calibrate`): Tables I and II and, per
+   fuzzy variant, the thresholds, written as config/users-style YAML;
+3. Experiment 2: each fuzzy variant with its thresholds, same tasks: PC-paper (the paper's law and
+   calibration) and PC-improved (grip torque, spread widths); PC-grip and PC-spread on request (ablation);
+4. report.md with Tables I-III for all of them, motion and safety metrics, the targets and PNG figures.
+With --seeds, one such run per seed and seeds.md with the tables over the seeds.
 Everything goes to a new timestamped folder under --out-root; nothing earlier is overwritten.
 Exit status: 0 when the protocol ran and the report was written (a trial a virtual user did not finish is a
 result, listed in the report), 1 when the graph or the recording failed.
@@ -41,6 +43,12 @@ DT = 0.01  # [s] simulated-clock step: 100 Hz ticks drive the 50 Hz timers of th
 REPORT_TOPICS = ("/sim/user", "/cmd/safe", "/safety/state")  # beside the analysis inputs, for the report
 TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/controller/state", "/safety/state",
           "/sim/user", "/sim/base_pose"]
+
+
+# The fuzzy controllers Experiment 2 can run: (width rule, torque input) of their calibration
+# (analysis.profile_from). PC-paper is the paper's law and calibration as published.
+VARIANTS = {"PC-paper": ("paper", "sensor"), "PC-improved": ("spread", "grip"),
+            "PC-grip": ("paper", "grip"), "PC-spread": ("spread", "sensor")}
 
 
 def log(msg):
@@ -264,7 +272,9 @@ class Runner:
         self.standing_angle = ucfg["angle"]["S"][0]
         self.settle()
         seed = self.args.seed * 100000 + user_id * 1000 + model.TASKS.index(task) * 100 + rep
-        user = model.VirtualUser(ucfg, self.cfg["common"], self.cfg["handle_offset"], task, ctrl, seed)
+        # every fuzzy variant meets the same virtual user: one told the walker reads the shoulder (PC)
+        behaviour = "CC" if ctrl == "CC" else "PC"
+        user = model.VirtualUser(ucfg, self.cfg["common"], self.cfg["handle_offset"], task, behaviour, seed)
         self.camera.rng = np.random.default_rng(seed + 7)
         x0, y0, yaw0 = self.pose
         c, s = math.cos(yaw0), math.sin(yaw0)
@@ -360,7 +370,31 @@ def run(args):
     finally:
         rc = launch.stop()
         log("trial: graph stopped (roslaunch exit %s)" % rc)
-    return 0 if ok else 1
+    return (0 if ok else 1), out
+
+
+def run_seeds(args):
+    """One run per seed (each its own graph and folder, inside one folder), then the tables over the seeds."""
+    root = new_run_dir(os.path.abspath(args.out_root))
+    log("trial: seeds %s in %s" % (",".join(map(str, args.seeds)), root))
+    summaries, rc = [], 0
+    for seed in args.seeds:
+        args.seed = seed
+        args.out_root = root
+        code, out = run(args)
+        rc = rc or code
+        path = os.path.join(out, "summary.json")
+        if code == 0 and os.path.exists(path):
+            summaries.append(json.load(open(path)))
+    if not summaries:
+        return rc or 1
+    text = "# Simulated walker trials over seeds\n\n" + report.format_seeds(report.aggregate(summaries),
+                                                                         [s["seed"] for s in summaries])
+    with open(os.path.join(root, "seeds.md"), "w") as f:
+        f.write(text)
+    print(text, flush=True)
+    log("trial: over seeds: %s" % os.path.join(root, "seeds.md"))
+    return rc
 
 
 def wait_master(timeout=30.0):
@@ -382,14 +416,16 @@ def protocol(args, out, env, launch):
     if not r.wait_ready():
         return False
     users, tasks, reps = args.users, args.tasks, args.reps
-    total = 2 * len(users) * len(tasks) * reps
-    done, incomplete = 0, []
-    exp1, profiles, bags, raw = {}, {}, {"CC": {}, "PC": {}}, {}
+    ctrls = ["CC"] + args.variants
+    total = len(ctrls) * len(users) * len(tasks) * reps
+    done, incomplete, incomplete_by = 0, [], {}
+    exp1, profiles, bags, raw = {}, {}, {c: {} for c in ctrls}, {}
     wall_start = time.monotonic()
 
     def session(u, ctrl):
         nonlocal done
-        bag = os.path.join(out, "bags", "exp%d_user%d.bag" % (1 if ctrl == "CC" else 2, u))
+        exp = 1 if ctrl == "CC" else 2
+        bag = os.path.join(out, "bags", "exp1_user%d.bag" % u if exp == 1 else "exp2_user%d_%s.bag" % (u, ctrl))
         rec = r.start_bag(bag)
         try:
             for task in tasks:
@@ -398,52 +434,70 @@ def protocol(args, out, env, launch):
                     done += 1
                     status = "done" if res["completed"] else "NOT COMPLETED (%.1f m)" % res["progress"]
                     log("[%2d/%d] exp%d user %d %-2s rep %d %s: %5.1f s simulated in %5.1f s wall  %s" % (
-                        done, total, 1 if ctrl == "CC" else 2, u, task, rep, ctrl, res["sim"], res["wall"], status))
+                        done, total, exp, u, task, rep, ctrl, res["sim"], res["wall"], status))
                     if not res["completed"]:  # an outcome, reported; not a failure of the run
-                        incomplete.append("experiment %s, user %d, %s, repetition %d: %.1f m of %.0f m in %.0f s" % (
-                            1 if ctrl == "CC" else 2, u, task, rep, res["progress"], model.Course(task).length, res["sim"]))
+                        incomplete_by[(u, ctrl)] = incomplete_by.get((u, ctrl), 0) + 1
+                        incomplete.append("experiment %d (%s), user %d, %s, repetition %d: %.1f m of %.0f m in %.0f s" % (
+                            exp, ctrl, u, task, rep, res["progress"], model.Course(task).length, res["sim"]))
         finally:
             r.stop_bag(rec, bag)
         bags[ctrl][u] = bag
 
     for u in users:
-        r.set_params({"controller": "admittance"})
+        r.set_params({"controller": "admittance", "torque_source": "sensor"})
         session(u, "CC")
         try:
             series, raw[("CC", u)] = analysis.read_bag(bags["CC"][u], extra=REPORT_TOPICS)
             exp1[u] = analysis.analyse(series, side="right")
-            profiles[u] = analysis.profile_from(exp1[u])
-            path = os.path.join(out, "thresholds", "user%d.yaml" % u)
-            with open(path, "w") as f:
-                f.write(analysis.profile_yaml(profiles[u], os.path.basename(bags["CC"][u])))
-            log("trial: user %d thresholds -> %s" % (u, path))
         except analysis.AnalysisError as e:
-            log("trial: user %d: Experiment 1 cannot calibrate: %s" % (u, e))
-            incomplete.append("user %d: no thresholds, so no Experiment 2 (%s)" % (u, e))
-    for u in users:
-        if u not in profiles:
+            log("trial: user %d: Experiment 1 cannot be analysed: %s" % (u, e))
+            incomplete.append("user %d: no Experiment-1 analysis, so no Experiment 2 (%s)" % (u, e))
             continue
-        p = {k: v for k, v in profiles[u].items() if k != "side"}
-        p["controller"] = "fuzzy"
-        r.set_params(p)
-        session(u, "PC")
+        for v in args.variants:
+            rule, source = VARIANTS[v]
+            try:
+                profiles[(u, v)] = analysis.profile_from(exp1[u], rule, source)
+            except analysis.AnalysisError as e:
+                log("trial: user %d: Experiment 1 cannot calibrate %s: %s" % (u, v, e))
+                incomplete.append("user %d: no %s thresholds, so no %s trials (%s)" % (u, v, v, e))
+                incomplete_by[(u, v)] = len(tasks) * reps
+                continue
+            path = os.path.join(out, "thresholds", "user%d_%s.yaml" % (u, v))
+            with open(path, "w") as f:
+                f.write(analysis.profile_yaml(profiles[(u, v)], os.path.basename(bags["CC"][u]), rule))
+            log("trial: user %d %s thresholds -> %s" % (u, v, path))
+    for u in users:
+        for v in args.variants:
+            if (u, v) not in profiles:
+                continue
+            # the paper's rule table unless the variant's profile says otherwise (a variant's rules must not
+            # carry over to the next one)
+            from fuzzy_walker.cfg.FuzzyControllerConfig import defaults as cfg_defaults
+            p = {k: val for k, val in cfg_defaults.items() if k.startswith("rule_")}
+            p.update({k: val for k, val in profiles[(u, v)].items() if k != "side"})
+            p["controller"] = "fuzzy"
+            r.set_params(p)
+            session(u, v)
     log("trial: %.0f s simulated in %.0f s wall (%.1fx real time)" % (
         r.sim_time_total, time.monotonic() - wall_start, r.sim_time_total / max(1e-9, time.monotonic() - wall_start)))
-    text = write_report(out, args, exp1, bags, raw, incomplete)
+    text = write_report(out, args, exp1, bags, raw, incomplete, incomplete_by)
     print(text, flush=True)
     log("trial: report %s" % os.path.join(out, "report.md"))
     return True
 
 
-def write_report(out, args, exp1, bags, raw_by_bag, incomplete):
+def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=None):
     """raw_by_bag: the report topics already read, keyed (controller, user); other bags are read here."""
+    incomplete_by = incomplete_by or {}
+    ctrls = ["CC"] + args.variants
+    nan_entry = {"mean": float("nan"), "sd": float("nan"), "abs": float("nan"), "n": 0}
     t3, motion, first, safety, stops = {}, {}, {}, {}, {}
     for u in args.users:
         t3[u] = {}
-        for ctrl in ("CC", "PC"):
+        for ctrl in ctrls:
             if u not in bags[ctrl]:
                 for d in "LSR":
-                    t3[u][(d, ctrl)] = {"mean": float("nan"), "sd": float("nan"), "abs": float("nan"), "n": 0}
+                    t3[u][(d, ctrl)] = dict(nan_entry)
                 continue
             raw = raw_by_bag.get((ctrl, u)) or analysis.read_bag(bags[ctrl][u], extra=REPORT_TOPICS)[1]
             safety[(u, ctrl)] = report.safety_fractions(raw["/safety/state"])
@@ -461,15 +515,17 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete):
         for what in ("heading", "torque", "path"):
             if task in first:
                 figures.append(report.plot_task(out, task, first[task], what))
-    verdict = []
-    for u in args.users:
-        for d in ("S", "R"):
-            cc, pc = t3[u][(d, "CC")]["abs"], t3[u][(d, "PC")]["abs"]
-            if np.isfinite(cc) and np.isfinite(pc):
-                verdict.append((u, d, pc < cc))
-    compared = {u for u, _, _ in verdict}
-    uncompared = [u for u in args.users if u not in compared]  # no Experiment 2, or no samples of S or R
-    lowered = all(v for _, _, v in verdict) and not uncompared
+    lowered = {}
+    for v in args.variants:
+        verdict = []
+        for u in args.users:
+            for d in ("S", "R"):
+                cc, pc = t3[u][(d, "CC")]["abs"], t3[u][(d, v)]["abs"]
+                verdict.append((u, d, bool(np.isfinite(cc) and np.isfinite(pc) and pc < cc)))
+        lowered[v] = (all(ok for _, _, ok in verdict),
+                      ["user %s %s" % (u, d) for u, d, ok in verdict if not ok])
+    goal = [v for v in args.variants if v != "PC-paper"]
+    target_rows = {v: report.targets(t3, motion, incomplete_by, args.users, v) for v in goal}
     lines = ["# Simulated walker trials",
              "",
              "**These figures come from a simulation**, not from people: virtual one-handed users "
@@ -480,17 +536,25 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete):
              "Run: `%s`, %d repetition(s) per task, users %s, tasks %s, seed %d, clock %.1fx real time." % (
                  " ".join(sys.argv), args.reps, ",".join(map(str, args.users)), ",".join(args.tasks), args.seed,
                  args.speed),
+             "", "Controllers: CC, the conventional torque-only admittance law (Experiment 1); %s." % "; ".join(
+                 "%s, the fuzzy law with the %s width rule on the %s torque" % ((v,) + VARIANTS[v])
+                 for v in args.variants),
              "", "## Experiment 1 (conventional controller)", "",
              report.format_table1({u: exp1[u] for u in args.users if u in exp1}),
              report.format_table2({u: exp1[u] for u in args.users if u in exp1}),
-             "Thresholds derived per user: `thresholds/userN.yaml`.", "",
-             "## Experiment 2 (fuzzy controller with those thresholds)", "",
-             report.format_table3(t3),
-             "PC lowers the mean |wrist torque| for the straight and right-turn tasks for every user: **%s**." % (
-                 "yes" if lowered else "no: " + ", ".join(
-                     ["user %s %s" % (u, d) for u, d, v in verdict if not v] +
-                     ["user %s not compared (see below)" % u for u in uncompared])),
-             "", report.format_motion(motion), report.format_safety(safety, stops), "## Figures", ""]
+             "Thresholds derived per user and variant: `thresholds/userN_<variant>.yaml`.", ""]
+    lines += [report.format_terms({u: exp1[u] for u in args.users if u in exp1},
+                                  [VARIANTS[v] for v in args.variants])]
+    lines += ["## Experiment 2 (the fuzzy controllers with those thresholds)", "",
+              report.format_table3(t3, ctrls)]
+    for v in args.variants:
+        ok, missed = lowered[v]
+        lines.append("%s lowers the mean |wrist torque| for the straight and right-turn tasks for every user: **%s**."
+                     % (v, "yes" if ok else "no: " + ", ".join(missed)))
+    lines += ["", report.format_motion(motion, ctrls), report.format_safety(safety, stops)]
+    for v in goal:
+        lines.append(report.format_targets(target_rows[v], v))
+    lines += ["## Figures", ""]
     lines += ["![%s](%s)" % (f, f) for f in figures]
     if incomplete:
         lines += ["", "## Not completed", "",
@@ -500,8 +564,12 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete):
     text = "\n".join(lines) + "\n"
     with open(os.path.join(out, "report.md"), "w") as f:
         f.write(text)
-    summary = {"users": args.users, "tasks": args.tasks, "repetitions": args.reps, "not_completed": incomplete,
-               "pc_lowers_S_and_R_for_every_user": lowered,
+    summary = {"users": args.users, "tasks": args.tasks, "repetitions": args.reps, "seed": args.seed,
+               "controllers": ctrls, "not_completed": incomplete,
+               "not_completed_by": {"%s-%s" % k: n for k, n in incomplete_by.items()},
+               "lowers_S_and_R_for_every_user": {v: lowered[v][0] for v in args.variants},
+               "targets": {v: [{"target": t, "user": u, "met": m, "figure": f} for t, u, m, f in target_rows[v]]
+                           for v in goal},
                "table1": {u: {d: exp1[u]["table1"][d]["angle"] for d in "LSR"} for u in exp1},
                "table2": {u: {k: exp1[u]["table2"][k]["mean"] for k in ("SL", "SR")} for u in exp1},
                "table3": {u: {"%s-%s" % k: v for k, v in t3[u].items()} for u in t3},
@@ -522,6 +590,10 @@ def main():
     ap.add_argument("--tasks", default="S,SL,SR", help="comma-separated tasks: S, SL, SR")
     ap.add_argument("--speed", type=float, default=4.0, help="simulated seconds per wall second (default 4)")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--seeds", default=None,
+                    help="comma-separated seeds: one run each, then the tables over them (seeds.md)")
+    ap.add_argument("--variants", default="PC-paper,PC-improved",
+                    help="fuzzy controllers of Experiment 2, comma-separated: %s" % ", ".join(VARIANTS))
     ap.add_argument("--out-root", default=os.path.join(os.getcwd(), "fuzzy_walker_trials"))
     ap.add_argument("--rviz", action="store_true", help="show the graph in rviz (also rviz:=true)")
     argv = ["--rviz" if a == "rviz:=true" else a for a in sys.argv[1:] if a != "rviz:=false"]
@@ -531,12 +603,23 @@ def main():
         args.tasks = [t.strip().upper() for t in args.tasks.split(",")]
     except ValueError:
         ap.error("--users takes numbers 1-5")
+    args.variants = [v.strip() for v in args.variants.split(",") if v.strip()]
+    if not args.variants or any(v not in VARIANTS for v in args.variants) or len(set(args.variants)) < len(args.variants):
+        ap.error("--variants are one or more of %s" % ", ".join(VARIANTS))
     if any(u not in (1, 2, 3, 4, 5) for u in args.users) or any(t not in model.TASKS for t in args.tasks):
         ap.error("--users are 1-5 and --tasks are S, SL, SR")
     args.reps = args.reps if args.reps is not None else (5 if args.full else 1)
     if args.reps < 1 or not (0.1 <= args.speed <= 10.0):
         ap.error("--reps >= 1 and 0.1 <= --speed <= 10")
-    return run(args)
+    if args.seeds is not None:
+        try:
+            args.seeds = [int(x) for x in args.seeds.split(",") if x.strip()]
+        except ValueError:
+            ap.error("--seeds takes comma-separated integers")
+        if not args.seeds or len(set(args.seeds)) < len(args.seeds):
+            ap.error("--seeds takes one or more distinct integers")
+        return run_seeds(args)
+    return run(args)[0]
 
 
 if __name__ == "__main__":

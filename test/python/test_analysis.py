@@ -90,9 +90,10 @@ def test_hold_resample_holds_and_marks_gaps():
 # ------------------------------------------------------------------ the pipeline on a synthetic session
 
 TRUE = {"angle": {"L": 31.0, "S": 22.0, "R": 16.0}, "torque": {"L": 2.0, "S": 0.2, "R": -1.8}}
+PUSH, LEVER = 12.0, 0.3  # [N], [m]
 
 
-def synthetic_session(kinds=("SL", "SR", "S", "SL", "SR"), gaps=True, seed=2, angles=None):
+def synthetic_session(kinds=("SL", "SR", "S", "SL", "SR"), gaps=True, seed=2, angles=None, angle_sd=None):
     """Times and values of a session: each trial 2 s acceleration, 8 s straight, (6 s turn, 8 s straight),
     1 s deceleration, then 5 s standing. Angle at 30 Hz with 0.5 deg noise, torque at 200 Hz, odom 50 Hz."""
     rng = np.random.default_rng(seed)
@@ -114,7 +115,9 @@ def synthetic_session(kinds=("SL", "SR", "S", "SL", "SR"), gaps=True, seed=2, an
                 if gaps and rng.random() < 0.02:  # the person lost for 0.4 s now and then
                     continue
                 ang_t.append(tt)
-                ang.append(angles[direction] + 0.5 * rng.normal())
+                # angle_sd: a slow sway of that sd (7 s period, which the 60-sample average keeps)
+                sway = (angle_sd or {}).get(direction, 0.0) * math.sqrt(2.0) * math.sin(2 * math.pi * tt / 7.0)
+                ang.append(angles[direction] + sway + 0.5 * rng.normal())
             for tt in np.arange(t, end, 0.005):
                 tq_t.append(tt)
                 tq.append(TRUE["torque"][direction] + 0.3 * rng.normal())
@@ -123,8 +126,10 @@ def synthetic_session(kinds=("SL", "SR", "S", "SL", "SR"), gaps=True, seed=2, an
     if gaps:  # two long gaps inside trials
         keep = ~(((a_t > 12.0) & (a_t < 12.6)) | ((a_t > 70.0) & (a_t < 70.5)))
         a_t, a_v = a_t[keep], a_v[keep]
-    return {"angle": (a_t, a_v), "torque": (np.array(tq_t), np.array(tq)), "speed": (np.array(odom_t), np.array(speed)),
-            "yaw_rate": (np.array(odom_t), np.array(rate))}
+    tq_t, tq = np.array(tq_t), np.array(tq)
+    # a right hand pushing PUSH N at 0.3 m from the sensor's axis: the wrist counters PUSH * 0.3 throughout
+    return {"angle": (a_t, a_v), "torque": (tq_t, tq), "grip": (tq_t, tq - LEVER * PUSH),
+            "speed": (np.array(odom_t), np.array(speed)), "yaw_rate": (np.array(odom_t), np.array(rate))}
 
 
 def test_analysis_recovers_the_session():
@@ -179,6 +184,115 @@ def test_analysis_refuses_sessions_it_cannot_calibrate():
         r["table1"][k]["angle"] = (v, 1.0)
     with pytest.raises(analysis.AnalysisError, match="too close together"):
         analysis.profile_from(r)
+    # a pair that does not separate is named, with how far it is off
+    for k, v in (("L", 20.2), ("S", 20.6), ("R", 18.0)):
+        r["table1"][k]["angle"] = (v, 1.0)
+    with pytest.raises(analysis.AnalysisError, match=r"L 20.20 is not above S 20.60 deg \(short by 0.40 deg\)"):
+        analysis.profile_from(r, width_rule="spread")
+
+
+# ------------------------------------------------------------------ the spread rule and the grip terms
+
+@pytest.mark.parametrize("m1,s1,m2,s2", [(0.0, 1.0, 4.0, 1.0), (20.0, 1.5, 27.0, 4.0), (20.0, 4.0, 27.0, 1.2),
+                                         (-2.0, 0.4, 0.0, 0.9)])
+def test_crossover_is_where_the_two_distributions_are_equally_likely(m1, s1, m2, s2):
+    x = analysis.crossover(m1, s1, m2, s2)
+    assert m1 < x < m2
+    assert stats.norm.pdf(x, m1, s1) == pytest.approx(stats.norm.pdf(x, m2, s2), rel=1e-9)
+    if s1 == s2:
+        assert x == pytest.approx((m1 + m2) / 2)
+
+
+def test_crossover_falls_back_to_equal_distance_in_sds_when_one_distribution_dominates():
+    # the wide one is more likely everywhere between the means: no equal-likelihood point there
+    assert all(stats.norm.pdf(x, 0.5, 5.0) > stats.norm.pdf(x, 0.0, 10.0) for x in np.linspace(0.0, 0.5, 11))
+    x = analysis.crossover(0.0, 10.0, 0.5, 5.0)
+    assert x == pytest.approx((0.0 * 5.0 + 0.5 * 10.0) / 15.0)
+
+
+def gauss(x, c, w):
+    return math.exp(-0.5 * ((x - c) / w) ** 2)
+
+
+def test_spread_rule_terms_cross_at_the_equal_likelihood_points():
+    r = analysis.analyse(synthetic_session(angle_sd={"S": 2.5}))
+    prof = analysis.profile_from(r, width_rule="spread")
+    t1 = r["table1"]
+    middle = []
+    sd_s = t1["S"]["angle_raw"][1]
+    for lo, hi, a, b in (("low", "middle", "R", "S"), ("middle", "high", "S", "L")):
+        # the spreads are the unsmoothed angle's; no crossover nearer Middle than 1.64 of its sd
+        x = analysis.crossover(t1[a]["angle"][0], t1[a]["angle_raw"][1], t1[b]["angle"][0], t1[b]["angle_raw"][1])
+        mid = t1["S"]["angle"][0]
+        x = min(x, mid - 1.64 * sd_s) if a == "R" else max(x, mid + 1.64 * sd_s)
+        mu = [gauss(x, prof["angle_%s_center" % n], prof["angle_%s_width" % n]) for n in (lo, hi)]
+        assert mu[0] == pytest.approx(mu[1], rel=1e-3)  # the profile is rounded to 4 decimals
+        middle.append(gauss(x, prof["angle_middle_center"], prof["angle_middle_width"]))
+    # Middle is 0.5 at the nearer crossover and lower at the farther one
+    assert max(middle) == pytest.approx(0.5, abs=1e-3) and min(middle) < 0.5
+    # the outer terms are at least as wide as Middle, so they keep every posture beyond their crossover
+    assert prof["angle_low_width"] >= prof["angle_middle_width"] - 1e-3
+    assert prof["angle_high_width"] >= prof["angle_middle_width"] - 1e-3
+    for a in np.linspace(prof["angle_high_center"], prof["angle_high_center"] + 30, 31):
+        assert gauss(a, prof["angle_high_center"], prof["angle_high_width"]) > gauss(
+            a, prof["angle_middle_center"], prof["angle_middle_width"])
+
+
+def test_spread_rule_keeps_a_wide_straight_posture_in_middle():
+    # straight walking spreads 2.5 deg: the paper's rule (a third of the gap) lets it reach into High and Low
+    r = analysis.analyse(synthetic_session(angle_sd={"S": 2.5}))
+    paper = analysis.profile_from(r)
+    spread = analysis.profile_from(r, width_rule="spread")
+    lo_p, hi_p = analysis.straight_misfires(r, paper)
+    lo_s, hi_s = analysis.straight_misfires(r, spread)
+    assert hi_p > 0.02 and lo_p > 0.02
+    assert hi_s < hi_p / 2 and lo_s < lo_p / 2
+    assert spread["angle_middle_width"] > paper["angle_middle_width"]
+    # the same centres, or an outer one further out where the spread demands it
+    assert spread["angle_middle_center"] == paper["angle_middle_center"]
+    assert spread["angle_low_center"] <= paper["angle_low_center"]
+    assert spread["angle_high_center"] >= paper["angle_high_center"]
+
+
+def test_spread_rule_calibrates_a_turn_posture_that_does_not_separate_from_straight_walking():
+    # right turns with the straight posture (0.05 deg apart): the paper's rule gives Low and Middle a width of
+    # 0.017 deg each; the spread rule keeps straight walking in Middle and moves Low out beyond its spread
+    r = analysis.analyse(synthetic_session(angles={"L": 31.0, "S": 22.0, "R": 21.95}, angle_sd={"S": 1.5}))
+    paper = analysis.profile_from(r)
+    spread = analysis.profile_from(r, width_rule="spread")
+    assert paper["angle_middle_width"] < 0.1
+    sd_s = r["table1"]["S"]["angle_raw"][1]
+    assert spread["angle_low_center"] <= spread["angle_middle_center"] - 2 * 1.64 * sd_s + 1e-3
+    lo, hi = analysis.straight_misfires(r, spread)
+    assert lo < 0.08 and hi < 0.08, (lo, hi)
+    assert analysis.straight_misfires(r, paper)[0] > 0.3
+
+
+def test_grip_terms_are_the_relaxed_hand_and_the_deliberate_twist():
+    r = analysis.analyse(synthetic_session())
+    sensor = analysis.profile_from(r)
+    grip = analysis.profile_from(r, torque_source="grip")
+    assert sensor["torque_source"] == "sensor" and grip["torque_source"] == "grip"
+    # on the grip torque a deliberate left twist at Middle turns left (the paper's table: Straight)
+    assert grip["rule_middle_positive"] == 3 and "rule_middle_positive" not in sensor
+    # under CC the straight-walking grip torque is the counter-torque -0.3 m x 12 N, not zero
+    assert r["table1"]["S"]["grip"][0] == pytest.approx(TRUE["torque"]["S"] - LEVER * PUSH, abs=0.1)
+    assert grip["torque_neutral_center"] == 0.0
+    assert grip["torque_positive_center"] == pytest.approx(TRUE["torque"]["L"] - TRUE["torque"]["S"], abs=0.25)
+    assert grip["torque_negative_center"] == pytest.approx(TRUE["torque"]["R"] - TRUE["torque"]["S"], abs=0.25)
+    assert sensor["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=0.25)
+    # the angle terms do not depend on the torque input
+    for k in ("angle_low_center", "angle_middle_width", "angle_high_width"):
+        assert grip[k] == sensor[k]
+    # without a grip torque in the recording only the sensor terms can be calibrated
+    s = synthetic_session()
+    del s["grip"]
+    r2 = analysis.analyse(s)
+    assert "grip" not in r2["table1"]["S"]
+    with pytest.raises(analysis.AnalysisError, match="no grip torque"):
+        analysis.profile_from(r2, torque_source="grip")
+    with pytest.raises(analysis.AnalysisError, match="width_rule"):
+        analysis.profile_from(r, width_rule="thirds")
 
 
 # ------------------------------------------------------------------ rosbags and the calibrate tool
@@ -204,7 +318,7 @@ def write_bag(path, session, topics=("abduction", "handle", "odom"), side="right
             for t, v in zip(*session["torque"]):
                 m = HandleInput()
                 m.header.stamp = rospy.Time.from_sec(1000.0 + t)
-                m.push_force, m.yaw_torque = 12.0, v
+                m.push_force, m.yaw_torque, m.grip_torque = PUSH, v, v - LEVER * PUSH
                 bag.write("/ft/handle", m, m.header.stamp)
         if "odom" in topics:
             for t, v, w in zip(session["speed"][0], session["speed"][1], session["yaw_rate"][1]):

@@ -1,5 +1,6 @@
-"""A short end-to-end simulated trial (one virtual user, the three tasks, both experiments) through the real
-graph: simulated Axia80 over RDT/UDP, simulated Ranger on the in-process CAN wire, noisy late camera."""
+"""A short end-to-end simulated trial (one virtual user, the three tasks, both experiments, the paper's and the
+improved fuzzy controller) through the real graph: simulated Axia80 over RDT/UDP, simulated Ranger on the
+in-process CAN wire, noisy late camera."""
 import json
 import math
 import os
@@ -28,11 +29,11 @@ def run(tmp_path_factory):
     p = subprocess.Popen(["rosrun", "fuzzy_walker", "trial", "--users", "5", "--out-root", str(root)],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
     try:
-        out, _ = p.communicate(timeout=420)
+        out, _ = p.communicate(timeout=600)
     except subprocess.TimeoutExpired:
         os.killpg(p.pid, signal.SIGINT)  # the runner stops the graph it started
         out, _ = p.communicate(timeout=60)
-        pytest.fail("the trial did not finish in 7 minutes:\n" + out[-3000:])
+        pytest.fail("the trial did not finish in 10 minutes:\n" + out[-3000:])
     (d,) = [os.path.join(root, x) for x in os.listdir(root)]
     return p.returncode, out, d
 
@@ -40,7 +41,8 @@ def run(tmp_path_factory):
 def test_trial_runs_both_experiments_and_prints_the_tables(run):
     rc, out, d = run
     assert rc == 0, out[-4000:]
-    for needle in ("Table I.", "Table II.", "Table III.", "come from a simulation", "exp2 user 5 SR rep 1 PC"):
+    for needle in ("Table I.", "Table II.", "Table III.", "Terms.", "Targets", "come from a simulation",
+                   "exp2 user 5 SR rep 1 PC-paper", "exp2 user 5 SR rep 1 PC-improved"):
         assert needle in out
     report = open(os.path.join(d, "report.md")).read()
     assert "Table III." in report
@@ -51,23 +53,30 @@ def test_trial_runs_both_experiments_and_prints_the_tables(run):
 
 def test_trial_thresholds_follow_the_virtual_users_table_one(run):
     rc, out, d = run
-    prof = yaml.safe_load(open(os.path.join(d, "thresholds", "user5.yaml")))
+    prof = yaml.safe_load(open(os.path.join(d, "thresholds", "user5_PC-paper.yaml")))
+    assert prof["torque_source"] == "sensor"
     assert prof["angle_low_center"] < prof["angle_middle_center"] < prof["angle_high_center"]
     assert prof["torque_negative_center"] < prof["torque_neutral_center"] < prof["torque_positive_center"]
     # the paper's user 5 (Table I: 39.06 L, 27.17 S, 20.34 R) comes back out of the simulated recording
     assert prof["angle_middle_center"] == pytest.approx(27.17, abs=1.5)
     assert prof["angle_high_center"] == pytest.approx(39.06, abs=4.0)
     assert prof["angle_low_center"] == pytest.approx(20.34, abs=4.0)
+    # the improved calibration: the same centres, the grip torque's terms around the relaxed hand
+    imp = yaml.safe_load(open(os.path.join(d, "thresholds", "user5_PC-improved.yaml")))
+    assert imp["torque_source"] == "grip" and imp["torque_neutral_center"] == 0.0
+    assert imp["torque_negative_center"] < 0.0 < imp["torque_positive_center"]
+    assert imp["angle_middle_center"] == prof["angle_middle_center"]
 
 
 def test_trial_bags_hold_the_real_interfaces(run):
     import rosbag
     rc, out, d = run
-    for exp, law in (("exp1", "admittance"), ("exp2", "fuzzy")):
-        with rosbag.Bag(os.path.join(d, "bags", "%s_user5.bag" % exp)) as bag:
+    for name, law in (("exp1_user5", "admittance"), ("exp2_user5_PC-paper", "fuzzy"),
+                      ("exp2_user5_PC-improved", "fuzzy")):
+        with rosbag.Bag(os.path.join(d, "bags", "%s.bag" % name)) as bag:
             info = bag.get_type_and_topic_info().topics
             for t in TOPICS:
-                assert info[t].message_count > 0, (exp, t)
+                assert info[t].message_count > 0, (name, t)
             # the F/T stream reached the controllers through the RDT driver, one record per wrench of the
             # virtual user (100 Hz of simulated time): two handle samples per 50 Hz command (fewer while the
             # supervisor steps on its timer between trials and while the loaded machine drops a wrench)
@@ -87,9 +96,39 @@ def test_trial_fuzzy_controller_lowers_wrist_torque_for_user_five(run):
     rc, out, d = run
     s = json.load(open(os.path.join(d, "summary.json")))
     t3 = s["table3"]["5"]
-    for direction in ("S", "R"):
-        assert t3["%s-PC" % direction]["abs"] < t3["%s-CC" % direction]["abs"], t3
+    for v in ("PC-paper", "PC-improved"):
+        for direction in ("S", "R"):
+            assert t3["%s-%s" % (direction, v)]["abs"] < t3["%s-CC" % direction]["abs"], (v, t3)
     assert s["not_completed"] == []
+    assert s["lowers_S_and_R_for_every_user"] == {"PC-paper": True, "PC-improved": True}
+    assert {r["target"] for r in s["targets"]["PC-improved"]} >= {"every trial completes", "S yaw-rate sd below CC's"}
+
+
+def test_grip_torque_from_the_simulated_sensor_is_the_users_wrist_torque(run):
+    """FtInput's grip torque, computed from the simulated Axia80's wrench and the walker's grip point, equals the
+    virtual user's ground-truth wrist torque (the sensor adds only its count resolution)."""
+    import bisect
+    import rosbag
+    import numpy as np
+    rc, out, d = run
+    with rosbag.Bag(os.path.join(d, "bags", "exp2_user5_PC-improved.bag")) as bag:
+        handle = sorted((m.header.stamp.to_sec(), m.grip_torque, m.yaw_torque)
+                        for _, m, _ in bag.read_messages(["/ft/handle"]))
+        truth = [(m.header.stamp.to_sec(), m.wrist_torque, m.handle_torque)
+                 for _, m, _ in bag.read_messages(["/sim/user"])]
+    stamps = [h[0] for h in handle]
+    err, sensor_minus_wrist = [], []
+    for t, wrist, on_handle in truth:
+        i = bisect.bisect_left(stamps, t)
+        near = [j for j in (i - 1, i) if 0 <= j < len(stamps) and abs(stamps[j] - t) < 0.002]
+        if near:
+            h = handle[near[0]]
+            err.append(abs(h[1] - wrist))
+            sensor_minus_wrist.append(abs(h[2] - wrist))
+    assert len(err) > 0.5 * len(truth), (len(err), len(truth))
+    assert np.percentile(err, 95) < 0.02, np.percentile(err, [50, 95, 99])
+    # while the sensor's own torque carries the push's lever arm (0.3 m x the push)
+    assert np.median(sensor_minus_wrist) > 1.0
 
 
 def test_no_false_stop_while_the_user_walks(run):

@@ -85,7 +85,8 @@ TEST(FuzzyControllerCfg, EveryWidthLimitAndAdmittanceTheCfgOffersIsAccepted) {
   int checked = 0;
   for (const std::string& n : names<FuzzyControllerConfig>()) {
     // the centres and the universe are ordered against each other; the rest stand alone
-    if (endsWith(n, "_center") || n == "steer_universe" || n == "controller") continue;
+    // the string enums (controller, torque_source) have no range: their values are checked below
+    if (endsWith(n, "_center") || n == "steer_universe" || n == "controller" || n == "torque_source") continue;
     for (const auto* bound : {"min", "max"}) {
       const FuzzyControllerConfig c = withParam(d, std::string(bound) == "min" ? FuzzyControllerConfig::__getMin__()
                                                                                : FuzzyControllerConfig::__getMax__(), n);
@@ -109,10 +110,41 @@ TEST(AdmittanceCfg, EveryRangeIsAccepted) {
   core::paperProfile(5, &p);
   for (const std::string& n : names<AdmittanceConfig>())
     for (const auto& bound : {AdmittanceConfig::__getMin__(), AdmittanceConfig::__getMax__()}) {
+      if (n == "torque_source") continue;  // a string enum: its values are checked below
       core::WalkerController wc;
       std::string why;
       EXPECT_TRUE(wc.configure(controllerParams(withParam(d, bound, n)), core::makeSystem(p), &why)) << n << ": " << why;
     }
+}
+
+// Every value the torque_source enum offers is one the core takes, the paper's is the default, and a name the
+// core does not know is refused (a dynparam client can send any string).
+template <class Config>
+void checkTorqueSource(const core::FuzzySystem& fis) {
+  Config c = Config::__getDefault__();
+  EXPECT_EQ(c.torque_source, "sensor");
+  for (const char* v : {"sensor", "grip"}) {
+    c.torque_source = v;
+    core::WalkerController wc;
+    std::string why;
+    EXPECT_TRUE(wc.configure(controllerParams(c), fis, &why)) << v << ": " << why;
+    EXPECT_STREQ(core::torqueSourceName(wc.params().torque_source), v);
+  }
+  c.torque_source = "wrist";
+  core::WalkerController wc;
+  std::string why;
+  EXPECT_FALSE(wc.configure(controllerParams(c), fis, &why));
+  EXPECT_NE(why.find("torque_source"), std::string::npos) << why;
+}
+
+TEST(FuzzyControllerCfg, TorqueSourceValuesAreTheCores) {
+  checkTorqueSource<FuzzyControllerConfig>(fuzzySystem(FuzzyControllerConfig::__getDefault__(), core::Side::Right));
+}
+
+TEST(AdmittanceCfg, TorqueSourceValuesAreTheCores) {
+  core::UserProfile p;
+  core::paperProfile(5, &p);
+  checkTorqueSource<AdmittanceConfig>(core::makeSystem(p));
 }
 
 TEST(SafetyCfg, RangesAreExactlyTheCoresSafeRanges) {

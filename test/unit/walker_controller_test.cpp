@@ -159,3 +159,46 @@ TEST(WalkerController, RefusesBadParameters) {
   SteeringLaw law;
   EXPECT_FALSE(parseSteeringLaw("pid", &law));
 }
+
+// The torque input is the one torque_source names: with Grip, a push-induced sensor torque at the Positive
+// centre but a relaxed wrist (grip torque 0) steers straight, and only the grip torque turns.
+TEST(WalkerController, TorqueSourceSelectsTheTorqueTheLawReads) {
+  UserProfile p;
+  paperProfile(5, &p);
+  p.torque_negative = {-2.0, 0.7};
+  p.torque_neutral = {0.0, 0.7};
+  p.torque_positive = {2.0, 0.7};
+  WalkerControllerParams params;
+  WalkerController sensor, grip;
+  std::string why;
+  ASSERT_TRUE(sensor.configure(params, makeSystem(p), &why)) << why;
+  params.torque_source = TorqueSource::Grip;
+  ASSERT_TRUE(grip.configure(params, makeSystem(p), &why)) << why;
+  for (WalkerController* c : {&sensor, &grip}) c->setLaw(SteeringLaw::Fuzzy);
+
+  ControlInput relaxed = held(true, 16.0, 4.8, true, 39.06);  // High posture, 0.3 m x 16 N on the sensor
+  relaxed.grip_torque = 0.0;
+  EXPECT_GT(run(sensor, relaxed, 1.0).angular * kRadToDeg, 80.0);  // the sensor reads the push as Positive
+  const ControlOutput g = run(grip, relaxed, 1.0);
+  EXPECT_NEAR(g.torque_filtered, 0.0, 1e-12);
+  EXPECT_NEAR(g.angular * kRadToDeg, 45.0, 5.0);  // High x Neutral: Gentle Left, the posture alone
+
+  ControlInput twist = relaxed;
+  twist.grip_torque = 2.0;
+  EXPECT_GT(run(grip, twist, 1.0).angular * kRadToDeg, 80.0);  // High x Positive: Sharp Left
+  // a non-finite grip torque is bad input only for the source that reads it
+  ControlInput nan_grip = relaxed;
+  nan_grip.grip_torque = std::nan("");
+  EXPECT_EQ(run(grip, nan_grip, 0.1).linear, 0.0);
+  EXPECT_EQ(run(grip, nan_grip, 0.1).note, "no handle input");
+  EXPECT_GT(run(sensor, nan_grip, 0.5).linear, 0.0);
+
+  EXPECT_STREQ(torqueSourceName(TorqueSource::Grip), "grip");
+  TorqueSource s;
+  EXPECT_TRUE(parseTorqueSource("sensor", &s));
+  EXPECT_EQ(s, TorqueSource::Sensor);
+  EXPECT_FALSE(parseTorqueSource("Grip", &s));
+  params.torque_source = static_cast<TorqueSource>(-1);
+  EXPECT_FALSE(grip.configure(params, makeSystem(p), &why));
+  EXPECT_NE(why.find("torque_source"), std::string::npos) << why;
+}

@@ -17,6 +17,15 @@ enum class SteeringLaw { Fuzzy, Admittance };
 bool parseSteeringLaw(const std::string& text, SteeringLaw* law);  // "fuzzy" | "admittance"
 const char* steeringLawName(SteeringLaw law);
 
+/// Which yaw torque the steering laws read (HandleInput):
+/// - Sensor: the torque about the sensor's vertical axis, the paper's input. With one hand it includes the push's
+///   lever arm (r x F), an unintended left turn for a right hand that the wrist has to counter;
+/// - Grip: the torque the working hand itself applies about its grip (sensor torque minus r x F), so a relaxed
+///   hand reads zero whatever it pushes.
+enum class TorqueSource { Sensor, Grip };
+bool parseTorqueSource(const std::string& text, TorqueSource* source);  // "sensor" | "grip"
+const char* torqueSourceName(TorqueSource source);
+
 struct WalkerControllerParams {
   AdmittanceParams linear{2.0, 16.0, 32.0};  // F [N] -> v [m/s]; DC gain 1/32 (m/s)/N
   AdmittanceParams angular{0.75, 6.0, 6.0};  // tau [N m] -> omega [rad/s]; DC gain 1/6 (rad/s)/(N m)
@@ -24,6 +33,7 @@ struct WalkerControllerParams {
   double max_linear{0.6};                    // [m/s] forward
   double max_reverse{0.1};                   // [m/s] backward (magnitude)
   double max_angular{M_PI / 2};              // [rad/s] (90 deg/s)
+  TorqueSource torque_source{TorqueSource::Sensor};
 };
 /// Empty when usable, else why not.
 std::string validate(const WalkerControllerParams& p);
@@ -35,12 +45,13 @@ struct ControlInput {
   bool angle_valid{false};   // abduction fresh and valid
   double angle_deg{0.0};     // [deg]
   Contact contact{Contact::Released};  // of the handle sample: anything but Held commands zero
+  double grip_torque{0.0};   // [N m] the working hand's own torque about its grip (TorqueSource::Grip)
 };
 
 struct ControlOutput {
   double linear{0.0};       // [m/s]
   double angular{0.0};      // [rad/s], positive = left (REP-103)
-  double torque_filtered{0.0};
+  double torque_filtered{0.0};  // [N m] the torque_source's torque, averaged over torque_window
   FuzzyEngine::Result fuzzy;  // filled when the fuzzy law ran
   std::string note;           // why the output is zero or limited
 };

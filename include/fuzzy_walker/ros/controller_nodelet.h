@@ -73,6 +73,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     else if (fuzzy && !last_angle_valid_) d.summary(diagnostic_msgs::DiagnosticStatus::WARN, "abduction invalid: straight only");
     else d.summary(diagnostic_msgs::DiagnosticStatus::OK, std::string(core::steeringLawName(controller_.law())) + " law in force");
     d.add("law", core::steeringLawName(controller_.law()));
+    d.add("torque_source", core::torqueSourceName(controller_.params().torque_source));
     d.addf("command_rate_hz", "%.1f", rate);
     d.add("handle_valid", last_handle_valid_);
     d.add("angle_valid", last_angle_valid_);
@@ -116,6 +117,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     if (in.handle_valid) {
       in.push_force = handle_->push_force;
       in.yaw_torque = handle_->yaw_torque;
+      in.grip_torque = handle_->grip_torque;
       in.contact = contactOf(*handle_);
     }
     complete(&in, now);
@@ -140,6 +142,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     s->angle_valid = in.angle_valid;
     s->push_force = in.push_force;
     s->yaw_torque = out.torque_filtered;
+    s->torque_source = core::torqueSourceName(controller_.params().torque_source);
     s->angle_deg = in.angle_deg;
     for (int a = 0; a < 3; ++a)
       for (int t = 0; t < 3; ++t) s->rule_activation[3 * a + t] = out.fuzzy.activation[a][t];

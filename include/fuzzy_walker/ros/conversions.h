@@ -36,6 +36,8 @@ core::WalkerControllerParams controllerParams(const Config& c) {
   p.max_linear = c.max_linear;
   p.max_reverse = c.max_reverse;
   p.max_angular = c.max_angular_dps * M_PI / 180.0;  // the cfg speaks deg/s
+  // A name the core does not know becomes a value core::validate() refuses, so configure() reports it.
+  if (!core::parseTorqueSource(c.torque_source, &p.torque_source)) p.torque_source = static_cast<core::TorqueSource>(-1);
   return p;
 }
 

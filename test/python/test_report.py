@@ -1,0 +1,91 @@
+"""The report's three-way tables and the improved controller's target verdicts, on hand-made figures."""
+import math
+
+from fuzzy_walker import report
+
+
+def entry(abs_):
+    return {"mean": -abs_, "sd": 0.5, "abs": abs_, "n": 100}
+
+
+def figures(pc_abs, pc_err, pc_yaw_sd):
+    t3 = {1: {("L", "CC"): entry(1.0), ("S", "CC"): entry(4.0), ("R", "CC"): entry(8.0)}}
+    for d, v in zip("LSR", pc_abs):
+        t3[1][(d, "PC-improved")] = entry(v)
+    motion = {(1, task): {"CC": {"time": 10.0, "err": 0.10, "err_max": 0.3, "yaw_sd": 4.0},
+                          "PC-improved": {"time": 11.0, "err": pc_err[task], "err_max": 0.4,
+                                          "yaw_sd": pc_yaw_sd if task == "S" else 9.0}}
+              for task in ("S", "SL", "SR")}
+    return t3, motion
+
+
+def verdicts(rows):
+    return {target: (met, fig) for target, _, met, fig in rows}
+
+
+def test_targets_met():
+    t3, motion = figures((0.5, 0.4, 1.2), {"S": 0.12, "SL": 0.15, "SR": 0.05}, 3.0)
+    v = verdicts(report.targets(t3, motion, {}, [1], "PC-improved"))
+    assert all(met for met, _ in v.values()), v
+    assert v["S |wrist torque| reduced >= 80 %"][1] == "90.0 %"
+    assert v["R |wrist torque| reduced >= 80 %"][1] == "85.0 %"
+
+
+def test_each_target_can_miss():
+    # S reduced 75 %, L made worse, SL path 0.06 m worse than CC's, S yaw-rate sd above CC's, one trial missed
+    t3, motion = figures((1.5, 1.0, 1.2), {"S": 0.10, "SL": 0.16, "SR": 0.10}, 4.5)
+    v = verdicts(report.targets(t3, motion, {(1, "PC-improved"): 1}, [1], "PC-improved"))
+    assert v["every trial completes"] == (False, "1 not completed")
+    assert v["path error <= CC + 0.05 m"][0] is False and "SL" in v["path error <= CC + 0.05 m"][1]
+    assert v["S |wrist torque| reduced >= 80 %"] == (False, "75.0 %")
+    assert v["R |wrist torque| reduced >= 80 %"][0] is True
+    assert v["L |wrist torque| reduced > 0"] == (False, "-50.0 %")
+    assert v["S yaw-rate sd below CC's"][0] is False
+
+
+def test_a_variant_without_trials_misses_every_target():
+    t3, motion = figures((float("nan"),) * 3, {"S": math.nan, "SL": math.nan, "SR": math.nan}, math.nan)
+    for task in motion:
+        del motion[task]["PC-improved"]
+    rows = report.targets(t3, motion, {(1, "PC-improved"): 9}, [1], "PC-improved")
+    assert not any(met for _, _, met, _ in rows)
+
+
+def test_three_way_tables_have_a_column_per_controller():
+    t3, motion = figures((0.5, 0.4, 1.2), {"S": 0.12, "SL": 0.15, "SR": 0.05}, 3.0)
+    for d, v in zip("LSR", (0.9, 2.0, 4.0)):
+        t3[1][(d, "PC-paper")] = entry(v)
+    ctrls = ("CC", "PC-paper", "PC-improved")
+    table = report.format_table3(t3, ctrls)
+    head = [ln for ln in table.splitlines() if ln.startswith("| User")][0]
+    assert head.count("|") - 1 == 1 + 9 + 2
+    row = table.splitlines()[-1]
+    assert "10.0 % / 50.0 % / 50.0 %" in row and "50.0 % / 90.0 % / 85.0 %" in row
+    m = report.format_motion(motion, ctrls)
+    assert "PC-paper time" in m and "PC-improved yaw-rate sd" in m and "n/a" in m  # PC-paper has no motion
+
+
+def summary(seed, pc_s_abs, not_completed=0):
+    t3, motion = figures((0.5, pc_s_abs, 1.2), {"S": 0.12, "SL": 0.15, "SR": 0.05}, 3.0)
+    rows = report.targets(t3, motion, {(1, "PC-improved"): not_completed}, [1], "PC-improved")
+    return {"seed": seed, "users": [1], "tasks": ["S", "SL", "SR"], "repetitions": 1,
+            "controllers": ["CC", "PC-improved"],
+            "table3": {"1": {"%s-%s" % k: v for k, v in t3[1].items()}},
+            "motion": {"%s-%s" % k: v for k, v in motion.items()},
+            "not_completed_by": {"1-PC-improved": not_completed} if not_completed else {},
+            "safety": {"1-CC": {"ok": 0.9, "no_hand": 0.1}, "1-PC-improved": {"ok": 0.95, "no_hand": 0.05}},
+            "targets": {"PC-improved": [{"target": t, "user": u, "met": m, "figure": f} for t, u, m, f in rows]}}
+
+
+def test_seeds_aggregate_to_mean_and_sd():
+    agg = report.aggregate([summary(1, 0.4), summary(2, 0.8, not_completed=1)])
+    a = agg[(1, "PC-improved")]
+    assert a["reduction"]["S"] == [90.0, 80.0]
+    assert a["completed"] == 5 and a["trials"] == 6
+    assert a["ok"] == [95.0, 95.0]
+    text = report.format_seeds(agg, [1, 2])
+    assert "| 1 | PC-improved | 50.0 ± 0.0 | 85.0 ± 7.1 | 85.0 ± 0.0 |" in text
+    assert "5/6" in text
+    assert "seed 2: every trial completes (1 not completed)" in text
+    assert "seed 1" not in text.split("Targets missed:")[1]
+    assert agg[(1, "CC")]["completed"] == 6
