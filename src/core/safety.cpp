@@ -103,8 +103,12 @@ void SafetySupervisor::reset() {
 SafetyOutput SafetySupervisor::step(const SafetyInputs& s, double dt) {
   SafetyOutput out;
   if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
-  // fresh: seen, and no older than the timeout; an input from "after now" (a clock that went back) is not fresh
-  auto fresh = [&](double t, double timeout) { return t >= 0 && s.now - t >= 0.0 && s.now - t <= timeout; };
+  // fresh: seen, and no older than the timeout, not counting the step's own lateness; an input from "after now"
+  // (a clock that went back) is not fresh
+  const double lateness = std::isfinite(s.lateness) && s.lateness > 0.0 ? s.lateness : 0.0;
+  auto fresh = [&](double t, double timeout) {
+    return t >= 0 && s.now - t >= 0.0 && std::max(0.0, s.now - t - lateness) <= timeout;
+  };
 
   // deadman: the push stays below the threshold for longer than the hold time
   const bool handle_fresh = fresh(s.handle_time, p_.ft_timeout) && std::isfinite(s.push_force);

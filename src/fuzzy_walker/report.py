@@ -244,9 +244,9 @@ def format_safety(fractions, stops=None):
 
 # ------------------------------------------------------------------ figures
 
-CTRL_ORDER = ["CC", "PC", "PC-paper", "PC-improved", "PC-grip", "PC-spread"]
+CTRL_ORDER = ["CC", "PC", "PC-paper", "PC-improved", "PC-grip", "PC-spread", "PC-improved-w15"]
 COLOURS = {"CC": "tab:red", "PC": "tab:blue", "PC-paper": "tab:blue", "PC-improved": "tab:green",
-           "PC-grip": "tab:orange", "PC-spread": "tab:purple"}
+           "PC-grip": "tab:orange", "PC-spread": "tab:purple", "PC-improved-w15": "tab:olive"}
 
 
 def plot_task(out_dir, task, per_user, what):

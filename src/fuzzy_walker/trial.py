@@ -48,7 +48,12 @@ TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/contro
 # The fuzzy controllers Experiment 2 can run: (width rule, torque input) of their calibration
 # (analysis.profile_from). PC-paper is the paper's law and calibration as published.
 VARIANTS = {"PC-paper": ("paper", "sensor"), "PC-improved": ("spread", "grip"),
-            "PC-grip": ("paper", "grip"), "PC-spread": ("spread", "sensor")}
+            "PC-grip": ("paper", "grip"), "PC-spread": ("spread", "sensor"),
+            "PC-improved-w15": ("spread", "grip")}
+# The abduction filter's window [skeletons] each variant runs with (Abduction.cfg `window`; 5, the default,
+# otherwise): the ablation's row for the latency / noise trade-off at the fuzzy law's input.
+ABDUCTION_WINDOW = {"PC-improved-w15": 15}
+DEFAULT_ABDUCTION_WINDOW = 5
 
 
 def log(msg):
@@ -226,14 +231,14 @@ class Runner:
             m.keypoints[j] = k
         self.skel_pub.publish(m)
 
-    def set_params(self, params):
+    def set_params(self, params, node="fuzzy_controller"):
         import dynamic_reconfigure.client
-        client = dynamic_reconfigure.client.Client("fuzzy_controller", timeout=30)
+        client = dynamic_reconfigure.client.Client(node, timeout=30)
         got = client.update_configuration(params)  # the configuration in force after the call
         bad = {k: (v, got.get(k)) for k, v in params.items()
                if (abs(got.get(k) - v) > 1e-6 if isinstance(v, float) else got.get(k) != v)}
         if bad:
-            raise RuntimeError("fuzzy_controller refused parameters %s" % bad)
+            raise RuntimeError("%s refused parameters %s" % (node, bad))
         client.close()
 
     # ---------------------------------------------------------------- phases
@@ -445,6 +450,7 @@ def protocol(args, out, env, launch):
 
     for u in users:
         r.set_params({"controller": "admittance", "torque_source": "sensor"})
+        r.set_params({"window": DEFAULT_ABDUCTION_WINDOW}, node="abduction_estimator")
         session(u, "CC")
         try:
             series, raw[("CC", u)] = analysis.read_bag(bags["CC"][u], extra=REPORT_TOPICS)
@@ -477,6 +483,7 @@ def protocol(args, out, env, launch):
             p.update({k: val for k, val in profiles[(u, v)].items() if k != "side"})
             p["controller"] = "fuzzy"
             r.set_params(p)
+            r.set_params({"window": ABDUCTION_WINDOW.get(v, DEFAULT_ABDUCTION_WINDOW)}, node="abduction_estimator")
             session(u, v)
     log("trial: %.0f s simulated in %.0f s wall (%.1fx real time)" % (
         r.sim_time_total, time.monotonic() - wall_start, r.sim_time_total / max(1e-9, time.monotonic() - wall_start)))
@@ -537,7 +544,8 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=No
                  " ".join(sys.argv), args.reps, ",".join(map(str, args.users)), ",".join(args.tasks), args.seed,
                  args.speed),
              "", "Controllers: CC, the conventional torque-only admittance law (Experiment 1); %s." % "; ".join(
-                 "%s, the fuzzy law with the %s width rule on the %s torque" % ((v,) + VARIANTS[v])
+                 "%s, the fuzzy law with the %s width rule on the %s torque, abduction window %d" % (
+                     (v,) + VARIANTS[v] + (ABDUCTION_WINDOW.get(v, DEFAULT_ABDUCTION_WINDOW),))
                  for v in args.variants),
              "", "## Experiment 1 (conventional controller)", "",
              report.format_table1({u: exp1[u] for u in args.users if u in exp1}),

@@ -54,9 +54,8 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
     abduction_received_ = guardNow();
   }
 
-  void complete(core::ControlInput* in, double now) override {
-    const double age = now - abduction_received_;
-    in->angle_valid = abduction_ && abduction_->valid && age >= 0.0 && age <= abduction_timeout_;
+  void complete(core::ControlInput* in, double now, double lateness) override {
+    in->angle_valid = abduction_ && abduction_->valid && freshWithin(now, abduction_received_, lateness, abduction_timeout_);
     if (in->angle_valid) in->angle_deg = abduction_->angle_deg;
   }
 

@@ -103,8 +103,9 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     cmd_sub_ = nh.subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     running_ = true;
     rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
-    timer_.start(nh, 1.0 / rate_, [this] { tick(); });
-    slow_timer_.start(nh, 0.1, [this] { slowTick(); });
+    // the base watchdog stays strict: a late tick counts its lateness (the base is the last line)
+    timer_.start(nh, 1.0 / rate_, [this](double /*lateness*/) { tick(); });
+    slow_timer_.start(nh, 0.1, [this](double /*lateness*/) { slowTick(); });
   }
 
   // The driver's clock, for its command watchdog, feedback freshness and re-enable timing: monotonic always, so

@@ -68,7 +68,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this, ros::TransportHints().tcpNoDelay()));
     engage_srv_ = nh.advertiseService("safety/engage_estop", &SafetySupervisorNodelet::engage, this);
     release_srv_ = nh.advertiseService("safety/release_estop", &SafetySupervisorNodelet::release, this);
-    timer_.start(nh, 1.0 / rate_, [this] { tick(); });
+    timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     // the Safety entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("safety");
@@ -213,19 +213,21 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     if (on) step(ros::Time::now());  // act now, not at the next period
   }
 
-  void tick() {
+  void tick(double lateness) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const double t = now();
     countCommanders(std::string());  // a second publisher that connected but has not sent yet
     // commands have stopped for a period: step on every tick, so the base gets zeros at the nominal rate
-    if (scheduler_->onTimer(t)) step(ros::Time::now());
+    if (scheduler_->onTimer(t)) step(ros::Time::now(), lateness);
   }
 
-  // stamp: the time of the data behind the command (the controller's newest sensor sample)
-  void step(const ros::Time& stamp) {
+  // stamp: the time of the data behind the command (the controller's newest sensor sample); lateness: how late
+  // a timer tick runs (core::SafetyInputs::lateness), 0 for a step on an input
+  void step(const ros::Time& stamp, double lateness = 0.0) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const double t = now();
     in_.now = t;
+    in_.lateness = lateness;
     const double dt = scheduler_->step(t);
     core::SafetyOutput out = supervisor_.step(in_, dt);
     if (out.rule == core::SafetyRule::BadCommand && in_.commanders > 1) out.reason = commanders_reason_;

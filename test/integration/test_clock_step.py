@@ -141,9 +141,11 @@ class ClockStep(unittest.TestCase):
         self.stop_then_step(lambda: unload(name="/safety_supervisor"), 0.1)
         with safe.lock:
             last = safe.items[-1][0]
-        rospy.sleep(0.6)
-        with frames.lock:
-            zero = [t for t, f in frames.items if t > last and f.id == 0x111 and linear(f) == 0.0]
+        zero, deadline = [], time.monotonic() + 2.0  # polled: this process may itself be slow to receive them
+        while not zero and time.monotonic() < deadline:
+            rospy.sleep(0.05)
+            with frames.lock:
+                zero = [t for t, f in frames.items if t > last and f.id == 0x111 and linear(f) == 0.0]
         self.assertTrue(zero, "the base kept its last command")
         print("base: zero 0x111 %.3f s after the last cmd/safe (cmd_timeout 0.1 s, a 20 ms tick)" % (zero[0] - last))
         self.assertLess(zero[0] - last, 0.3)

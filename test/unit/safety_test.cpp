@@ -250,3 +250,27 @@ TEST(Safety, TheCeilingBoundsEachLimitInItsUnsafeDirection) {
   p.max_linear = std::nan("");
   EXPECT_NE(checkCeiling(p, ceiling), "");
 }
+
+// A late tick does not count its own lateness in an input's age: after a 130 ms stall of the process, the F/T
+// sample from just before the stall is still fresh on the late tick; on the next tick, on time, the same sample
+// is stale. A negative or non-finite lateness is no lateness.
+TEST(Safety, ALateTickDoesNotCountItsLatenessInTheInputsAge) {
+  Rig r;
+  r.drive(3.0);
+  SafetyInputs s = healthy(r.t);
+  s.handle_time = r.t - 0.13;
+  s.cmd_time = s.base_time = s.ft_healthy_time = s.vision_time = r.t - 0.13;
+  s.lateness = 0.11;  // the tick was due 110 ms ago
+  EXPECT_EQ(r.sup.step(s, kDt).rule, SafetyRule::Ok);
+  for (double bad : {0.0, -1.0, std::nan("")}) {
+    s.lateness = bad;
+    EXPECT_EQ(r.sup.step(s, kDt).rule, SafetyRule::FtStale) << bad;
+  }
+  // the lateness excuses only itself: a sample older than timeout + lateness is stale on the late tick too
+  s.lateness = 0.11;
+  s.handle_time = r.t - 0.25;
+  EXPECT_EQ(r.sup.step(s, kDt).rule, SafetyRule::FtStale);
+  // and an input from after now (a clock that went back) stays stale whatever the lateness
+  s.handle_time = r.t + 0.05;
+  EXPECT_EQ(r.sup.step(s, kDt).rule, SafetyRule::FtStale);
+}

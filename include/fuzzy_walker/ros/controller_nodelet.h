@@ -28,8 +28,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   /// Builds the core configuration from `c`; false with the reason if it is inconsistent.
   virtual bool apply(const Config& c, std::string* why) = 0;
   /// Adds what the derived controller knows (e.g. the abduction) to the input of this period.
-  /// `now` is on the guard clock (guard_clock.h).
-  virtual void complete(core::ControlInput* /*in*/, double /*now*/) {}
+  /// `now` is on the guard clock (guard_clock.h); `lateness` as freshWithin() takes it.
+  virtual void complete(core::ControlInput* /*in*/, double /*now*/, double /*lateness*/) {}
   virtual std::string commandTopic() const = 0;
   virtual std::string stateTopic() const = 0;
 
@@ -51,7 +51,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     server_ = std::make_shared<dynamic_reconfigure::Server<Config>>(config_mutex_, getPrivateNodeHandle());
     server_->setCallback([this](Config& c, uint32_t) { reconfigure(c); });
     handle_sub_ = nh.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
-    timer_.start(nh, 1.0 / rate_, [this] { tick(); });
+    timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     // the Control entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("controller");
@@ -100,27 +100,27 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // The timer is the watchdog: once samples have stopped for a period it steps on every tick (the core then
   // commands zero), so the base keeps getting commands at the configured rate.
-  void tick() {
+  void tick(double lateness) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const double now = guardNow();
-    if (scheduler_->onTimer(now)) step(now);
+    if (scheduler_->onTimer(now)) step(now, lateness);
   }
 
   // A handle sample is fresh within handle_timeout of its arrival, on the guard clock, so neither a wall-clock
-  // step nor a stall longer than that makes old input count; a negative age (the clock went back under a
-  // simulated clock) is no fresher.
-  void step(double now) {
+  // step nor a gap longer than that makes old input count; a negative age (the clock went back under a
+  // simulated clock) is no fresher. A late timer tick does not count its own lateness: after a stall of this
+  // process the tick and the queued samples race, and the stall is not the sensor's fault (freshWithin).
+  void step(double now, double lateness = 0.0) {
     const double dt = scheduler_->step(now);
     core::ControlInput in;
-    const double age = now - handle_received_;
-    in.handle_valid = handle_ && guard_.applied() && age >= 0.0 && age <= handle_timeout_;
+    in.handle_valid = handle_ && guard_.applied() && freshWithin(now, handle_received_, lateness, handle_timeout_);
     if (in.handle_valid) {
       in.push_force = handle_->push_force;
       in.yaw_torque = handle_->yaw_torque;
       in.grip_torque = handle_->grip_torque;
       in.contact = contactOf(*handle_);
     }
-    complete(&in, now);
+    complete(&in, now, lateness);
     const core::ControlOutput out = controller_.step(in, dt);
     ++steps_;
     last_handle_valid_ = in.handle_valid;

@@ -5,6 +5,7 @@
 // the simulation means. Seconds; only differences of it mean anything.
 #include <ros/ros.h>
 
+#include <algorithm>
 #include <chrono>
 
 namespace fuzzy_walker {
@@ -15,16 +16,29 @@ inline double steadySeconds() {
 
 inline double guardNow() { return ros::Time::isSimTime() ? ros::Time::now().toSec() : steadySeconds(); }
 
+/// Whether an input received at `received` is fresh at `now` (both on the guard clock): no older than `timeout`,
+/// not counting `lateness`, the time the judging callback ran behind its schedule (a stall of this process is
+/// not the input's fault: after it, the input's queued messages and the late tick race). An input from "after
+/// now" (the clock went back) is not fresh.
+inline bool freshWithin(double now, double received, double lateness, double timeout) {
+  const double age = now - received;
+  return age >= 0.0 && std::max(0.0, age - std::max(0.0, lateness)) <= timeout;
+}
+
 /// A periodic watchdog timer on the guard clock: a ros::SteadyTimer on the walker, a ros::Timer under a simulated
-/// clock (which then ticks at the simulated rate).
+/// clock (which then ticks at the simulated rate). The callback gets how late it runs [s, >= 0].
 class GuardTimer {
  public:
   template <class Callback>
   void start(ros::NodeHandle& nh, double period, Callback cb) {
     if (ros::Time::isSimTime()) {
-      timer_ = nh.createTimer(ros::Duration(period), [cb](const ros::TimerEvent&) { cb(); });
+      timer_ = nh.createTimer(ros::Duration(period), [cb](const ros::TimerEvent& e) {
+        cb(std::max(0.0, (e.current_real - e.current_expected).toSec()));
+      });
     } else {
-      steady_ = nh.createSteadyTimer(ros::WallDuration(period), [cb](const ros::SteadyTimerEvent&) { cb(); });
+      steady_ = nh.createSteadyTimer(ros::WallDuration(period), [cb](const ros::SteadyTimerEvent& e) {
+        cb(std::max(0.0, (e.current_real - e.current_expected).toSec()));
+      });
     }
   }
   void stop() {
