@@ -378,19 +378,39 @@ def run(args):
     return (0 if ok else 1), out
 
 
-def run_seeds(args):
-    """One run per seed (each its own graph and folder, inside one folder), then the tables over the seeds."""
+def seed_argv(argv, seed, root):
+    """This run's arguments for one seed's run: without --seeds, --seed and --out-root, then those two set."""
+    out, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+        elif a in ("--seeds", "--out-root", "--seed"):
+            skip = True
+        elif not a.startswith(("--seeds=", "--out-root=", "--seed=")):
+            out.append(a)
+    return out + ["--seed", str(seed), "--out-root", root]
+
+
+def run_seeds(args, argv):
+    """One run per seed, each its own process (rospy initialises a node once per process), graph and folder,
+    inside one folder; then the tables over the seeds (seeds.md). argv: this run's arguments."""
     root = new_run_dir(os.path.abspath(args.out_root))
     log("trial: seeds %s in %s" % (",".join(map(str, args.seeds)), root))
     summaries, rc = [], 0
     for seed in args.seeds:
-        args.seed = seed
-        args.out_root = root
-        code, out = run(args)
+        before = set(os.listdir(root))
+        try:
+            code = subprocess.call([sys.executable, "-m", "fuzzy_walker.trial"] + seed_argv(argv, seed, root))
+        except KeyboardInterrupt:
+            log("trial: interrupted; no further seeds")
+            return 1
         rc = rc or code
-        path = os.path.join(out, "summary.json")
+        made = sorted(set(os.listdir(root)) - before)
+        path = os.path.join(root, made[-1], "summary.json") if made else ""
         if code == 0 and os.path.exists(path):
             summaries.append(json.load(open(path)))
+        else:
+            log("trial: seed %d gave no summary (exit %d)" % (seed, code))
     if not summaries:
         return rc or 1
     text = "# Simulated walker trials over seeds\n\n" + report.format_seeds(report.aggregate(summaries),
@@ -626,7 +646,7 @@ def main():
             ap.error("--seeds takes comma-separated integers")
         if not args.seeds or len(set(args.seeds)) < len(args.seeds):
             ap.error("--seeds takes one or more distinct integers")
-        return run_seeds(args)
+        return run_seeds(args, argv)
     return run(args)[0]
 
 

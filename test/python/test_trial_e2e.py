@@ -21,6 +21,13 @@ def test_every_run_gets_its_own_folder(tmp_path):
     assert len(dirs) == 5 and all(os.path.isdir(d) for d in dirs)
 
 
+def test_each_seed_runs_with_the_same_arguments_but_its_seed():
+    from fuzzy_walker import trial
+    argv = ["--users", "5", "--seeds", "1,2", "--out-root=/x", "--seed", "9", "--variants", "PC-improved", "--rviz"]
+    assert trial.seed_argv(argv, 2, "/r") == ["--users", "5", "--variants", "PC-improved", "--rviz",
+                                              "--seed", "2", "--out-root", "/r"]
+
+
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     if shutil.which("rosrun") is None or not os.environ.get("ROS_PACKAGE_PATH"):
