@@ -114,25 +114,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
 
   static constexpr double kDeg = M_PI / 180.0;  // Safety.cfg gives turn rates in deg/s, the core takes rad/s
 
-  static core::SafetyParams params(const SafetyConfig& c) {
-    core::SafetyParams p;
-    p.deadman_force = c.deadman_force;
-    p.deadman_hold = c.deadman_hold;
-    p.ft_timeout = c.ft_timeout;
-    p.vision_timeout = c.vision_timeout;
-    p.base_timeout = c.base_timeout;
-    p.max_linear = c.max_linear;
-    p.max_reverse = c.max_reverse;
-    p.max_angular = c.max_angular_dps * kDeg;
-    p.degraded_max_linear = c.degraded_max_linear;
-    p.linear_accel = c.linear_accel;
-    p.linear_decel = c.linear_decel;
-    p.linear_jerk = c.linear_jerk;
-    p.angular_accel = c.angular_accel_dps * kDeg;
-    p.fault_linear_decel = c.fault_linear_decel;
-    p.fault_angular_decel = c.fault_angular_decel_dps * kDeg;
-    return p;
-  }
+  static core::SafetyParams params(const SafetyConfig& c) { return safetyParams(c); }
 
   // An out-of-range set is refused whole and the configuration in force reported back (core::ReconfigureGuard).
   void reconfigure(SafetyConfig& c) {

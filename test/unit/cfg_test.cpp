@@ -18,7 +18,6 @@
 using namespace fuzzy_walker;
 
 namespace {
-constexpr double kDeg = M_PI / 180.0;
 
 // `c` with one parameter set to its value in `from` (the cfg's min or max config)
 template <class Config>
@@ -44,25 +43,6 @@ bool endsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-core::SafetyParams safetyParams(const SafetyConfig& c) {  // as the nodelet converts it
-  core::SafetyParams p;
-  p.deadman_force = c.deadman_force;
-  p.deadman_hold = c.deadman_hold;
-  p.ft_timeout = c.ft_timeout;
-  p.vision_timeout = c.vision_timeout;
-  p.base_timeout = c.base_timeout;
-  p.max_linear = c.max_linear;
-  p.max_reverse = c.max_reverse;
-  p.max_angular = c.max_angular_dps * kDeg;
-  p.degraded_max_linear = c.degraded_max_linear;
-  p.linear_accel = c.linear_accel;
-  p.linear_decel = c.linear_decel;
-  p.linear_jerk = c.linear_jerk;
-  p.angular_accel = c.angular_accel_dps * kDeg;
-  p.fault_linear_decel = c.fault_linear_decel;
-  p.fault_angular_decel = c.fault_angular_decel_dps * kDeg;
-  return p;
-}
 }  // namespace
 
 TEST(FuzzyControllerCfg, DefaultsAreThePapersUserFiveAndRuleTable) {

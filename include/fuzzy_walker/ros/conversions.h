@@ -9,6 +9,7 @@
 #include "fuzzy_walker/core/body18.h"
 #include "fuzzy_walker/core/contact.h"
 #include "fuzzy_walker/core/fuzzy_engine.h"
+#include "fuzzy_walker/core/safety.h"
 #include "fuzzy_walker/core/user_profile.h"
 #include "fuzzy_walker/core/walker_controller.h"
 
@@ -27,6 +28,30 @@ inline core::Contact contactOf(const HandleInput& h) {
 core::Skeleton3 toCore(const Skeleton& msg);
 
 /// The admittance and limit fields shared by FuzzyControllerConfig and AdmittanceConfig.
+/// The core's safety parameters from a SafetyConfig (Safety.cfg gives turn rates in deg/s, the core takes rad/s).
+/// The supervisor nodelet and the cfg test both use this one conversion.
+template <class Config>
+core::SafetyParams safetyParams(const Config& c) {
+  constexpr double kDeg = M_PI / 180.0;
+  core::SafetyParams p;
+  p.deadman_force = c.deadman_force;
+  p.deadman_hold = c.deadman_hold;
+  p.ft_timeout = c.ft_timeout;
+  p.vision_timeout = c.vision_timeout;
+  p.base_timeout = c.base_timeout;
+  p.max_linear = c.max_linear;
+  p.max_reverse = c.max_reverse;
+  p.max_angular = c.max_angular_dps * kDeg;
+  p.degraded_max_linear = c.degraded_max_linear;
+  p.linear_accel = c.linear_accel;
+  p.linear_decel = c.linear_decel;
+  p.linear_jerk = c.linear_jerk;
+  p.angular_accel = c.angular_accel_dps * kDeg;
+  p.fault_linear_decel = c.fault_linear_decel;
+  p.fault_angular_decel = c.fault_angular_decel_dps * kDeg;
+  return p;
+}
+
 template <class Config>
 core::WalkerControllerParams controllerParams(const Config& c) {
   core::WalkerControllerParams p;
