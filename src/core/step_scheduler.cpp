@@ -38,5 +38,14 @@ double StepScheduler::step(double now) {
   return dt;
 }
 
+StallClock::StallClock(double expected_gap) : expected_gap_(expected_gap > 0 ? expected_gap : 0.04) {}
+
+double StallClock::onCallback(double now) {
+  if (have_ && now - last_ > expected_gap_) total_ += now - last_ - expected_gap_;
+  have_ = true;
+  last_ = now;
+  return total_;
+}
+
 }  // namespace core
 }  // namespace fuzzy_walker

@@ -52,9 +52,11 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);  // the step reads it from the F/T callback
     abduction_ = msg;
     abduction_received_ = guardNow();
+    abduction_mark_ = markCallback(abduction_received_);
   }
 
-  void complete(core::ControlInput* in, double now, double lateness) override {
+  void complete(core::ControlInput* in, double now, double tick_lateness) override {
+    const double lateness = std::max(tick_lateness, stallSince(abduction_mark_));
     in->angle_valid = abduction_ && abduction_->valid && freshWithin(now, abduction_received_, lateness, abduction_timeout_);
     if (in->angle_valid) in->angle_deg = abduction_->angle_deg;
   }
@@ -66,6 +68,7 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
   double abduction_timeout_{0.2};
   Abduction::ConstPtr abduction_;
   double abduction_received_{0.0};
+  double abduction_mark_{0.0};  // the stall total when the abduction arrived
   ros::Subscriber abduction_sub_;
 };
 

@@ -10,6 +10,7 @@
 #include <std_msgs/Bool.h>
 #include <std_srvs/Trigger.h>
 
+#include <algorithm>
 #include <boost/thread/recursive_mutex.hpp>
 #include <cmath>
 #include <map>
@@ -44,6 +45,8 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     }
     if (!readCeiling(pnh)) return;
     scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::EverySample));
+    // the watchdog timer runs every period, so a gap of two is this process not running (core::StallClock)
+    stall_.reset(new core::StallClock(2.0 / rate_));
     cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>("cmd/safe", 10);
     state_pub_ = nh.advertise<SafetyState>("safety/state", 10, true);
     server_ = std::make_shared<dynamic_reconfigure::Server<SafetyConfig>>(config_mutex_, pnh);
@@ -54,16 +57,19 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
       boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.ft_healthy = m->data;
       in_.ft_healthy_time = now();
+      stall_->onCallback(in_.ft_healthy_time);
     }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<std_msgs::Bool>("base/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
       boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.base_healthy = m->data;
       in_.base_time = now();
+      stall_->onCallback(in_.base_time);
     }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<Abduction>("intent/abduction", 5, [this](const Abduction::ConstPtr& m) {
       boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.vision_valid = m->valid;
       in_.vision_time = now();
+      stall_->onCallback(in_.vision_time);
     }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this, ros::TransportHints().tcpNoDelay()));
     engage_srv_ = nh.advertiseService("safety/engage_estop", &SafetySupervisorNodelet::engage, this);
@@ -139,7 +145,10 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     in_.cmd_angular = m->twist.angular.z;
     if (!std::isfinite(m->twist.linear.y) || !std::isfinite(m->twist.linear.z)) in_.cmd_linear = NAN;
     in_.cmd_time = now();
-    if (scheduler_->onSample(in_.cmd_time)) step(m->header.stamp);
+    // after a stall of this process the controller's command can run before the queued handle samples: the
+    // stall since the last one is not the sensor's fault (core::StallClock)
+    stall_->onCallback(in_.cmd_time);
+    if (scheduler_->onSample(in_.cmd_time)) step(m->header.stamp, stall_->since(handle_stall_mark_));
   }
   // Who publishes cmd/vel: the connected publishers (a second process shows up here as soon as it connects,
   // before it sends) and the callers seen in the last second (one more that sends without staying connected).
@@ -164,6 +173,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     in_.push_force = m->push_force;
     in_.handle_time = now();
+    handle_stall_mark_ = stall_->onCallback(in_.handle_time);
     const core::Contact c = contactOf(*m);
     const bool changed = c != in_.contact;
     in_.contact = c;
@@ -198,13 +208,15 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   void tick(double lateness) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const double t = now();
+    stall_->onCallback(t);
     countCommanders(std::string());  // a second publisher that connected but has not sent yet
     // commands have stopped for a period: step on every tick, so the base gets zeros at the nominal rate
-    if (scheduler_->onTimer(t)) step(ros::Time::now(), lateness);
+    if (scheduler_->onTimer(t)) step(ros::Time::now(), std::max(lateness, stall_->since(handle_stall_mark_)));
   }
 
-  // stamp: the time of the data behind the command (the controller's newest sensor sample); lateness: how late
-  // a timer tick runs (core::SafetyInputs::lateness), 0 for a step on an input
+  // stamp: the time of the data behind the command (the controller's newest sensor sample); lateness: how long
+  // this stage did not run since the handle sample arrived (core::SafetyInputs::lateness), 0 for a step on a
+  // fresh input
   void step(const ros::Time& stamp, double lateness = 0.0) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const double t = now();
@@ -247,6 +259,8 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   ros::Subscriber cmd_sub_;
   double rate_{50.0};
   std::unique_ptr<core::StepScheduler> scheduler_;
+  std::unique_ptr<core::StallClock> stall_;
+  double handle_stall_mark_{0};  // the stall total when the last handle sample arrived
   std::string base_frame_;
   core::SafetyRule last_rule_{core::SafetyRule::Ok};
   unsigned long state_ticks_{0};

@@ -1,7 +1,16 @@
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "fuzzy_walker/core/safety.h"
 #include "fuzzy_walker/core/step_scheduler.h"
 
+using fuzzy_walker::core::Contact;
+using fuzzy_walker::core::SafetyInputs;
+using fuzzy_walker::core::SafetyParams;
+using fuzzy_walker::core::SafetyRule;
+using fuzzy_walker::core::SafetySupervisor;
+using fuzzy_walker::core::StallClock;
 using fuzzy_walker::core::StepScheduler;
 
 namespace {
@@ -58,4 +67,59 @@ TEST(StepScheduler, DtIsClampedAndTheClockGoingBackRestarts) {
   EXPECT_TRUE(s.onTimer(3.0));              // the clock went back 7.5 s: step at once
   EXPECT_DOUBLE_EQ(s.step(3.0), kPeriod);
   EXPECT_NEAR(s.step(3.01), 0.01, 1e-12);
+}
+
+TEST(StallClock, CountsOnlyTheGapsBeyondTheExpectedOne) {
+  StallClock c(0.04);
+  EXPECT_DOUBLE_EQ(c.onCallback(1.0), 0.0);
+  for (int k = 1; k <= 50; ++k) EXPECT_DOUBLE_EQ(c.onCallback(1.0 + 0.02 * k), 0.0);  // a 50 Hz timer: no stall
+  const double mark = c.onCallback(2.0);  // a sample arrives
+  EXPECT_NEAR(c.onCallback(2.15), 0.11, 1e-12);  // the stage did not run for 150 ms: 110 ms beyond 40 ms
+  EXPECT_NEAR(c.since(mark), 0.11, 1e-12);
+  EXPECT_NEAR(c.onCallback(2.16), 0.11, 1e-12);  // running again: the total holds
+  EXPECT_DOUBLE_EQ(c.since(c.onCallback(2.17)), 0.0);
+  EXPECT_NEAR(c.onCallback(1.0), 0.11, 1e-12);  // the clock went back: no stall, and none from it later
+  EXPECT_NEAR(c.onCallback(1.02), 0.11, 1e-12);
+}
+
+// The supervisor's use of it (safety_supervisor.cpp): a step's lateness is the stall since the handle sample
+// arrived. A stall of the stage is not the sensor's fault; a sensor that stops while the stage runs is.
+TEST(StallClock, SupervisorForgivesItsOwnStallNotASilentSensor) {
+  SafetyParams p;
+  SafetySupervisor sup;
+  std::string why;
+  ASSERT_TRUE(sup.configure(p, &why)) << why;
+  StallClock c(2.0 / 50.0);
+  SafetyInputs in;
+  in.require_base = false;
+  in.ft_healthy = in.vision_valid = true;
+  in.contact = Contact::Held;
+  in.push_force = 20.0;
+  in.cmd_linear = 0.3;
+  double mark = 0.0;
+  auto sample = [&](double t) {
+    mark = c.onCallback(t);
+    in.handle_time = in.ft_healthy_time = in.vision_time = t;
+  };
+  auto command = [&](double t) {
+    in.now = in.cmd_time = t;
+    c.onCallback(t);
+    in.lateness = c.since(mark);
+    return sup.step(in, 0.02).rule;
+  };
+  for (int k = 0; k <= 100; ++k) {
+    sample(0.01 * k);
+    if (k % 2 == 0) {
+      EXPECT_EQ(command(0.01 * k), SafetyRule::Ok) << k;
+    }
+  }
+  // the process stalls 200 ms; the first callback to run is the controller's command, not the queued samples
+  EXPECT_EQ(command(1.2), SafetyRule::Ok);
+  sample(1.2);
+  // the sensor then falls silent while the stage runs: stale one timeout (0.1 s) after its last sample
+  SafetyRule r = SafetyRule::Ok;
+  double t = 1.2;
+  while (r == SafetyRule::Ok && t < 2.0) r = command(t += 0.02);
+  EXPECT_EQ(r, SafetyRule::FtStale);
+  EXPECT_NEAR(t - 1.2, p.ft_timeout, 0.021);
 }

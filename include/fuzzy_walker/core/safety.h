@@ -54,8 +54,9 @@ const char* safetyRuleName(SafetyRule r);
 /// What the supervisor knows at one instant. Times are seconds on one clock; a negative time means never.
 struct SafetyInputs {
   double now{0};
-  /// [s] >= 0: how late this step runs behind its timer's schedule. The time this process was not scheduled
-  /// (a stall of the machine) is not an input's fault, so the freshness checks do not count it in an input's age.
+  /// [s] >= 0: how long this stage itself did not run since the handle sample arrived (StallClock::since, or a
+  /// late timer tick's lateness). The time this process was not scheduled (a stall of the machine) is not an
+  /// input's fault, so the freshness checks do not count it in an input's age.
   double lateness{0};
   bool estop{false};
   double cmd_linear{0}, cmd_angular{0}, cmd_time{-1};  // [m/s], [rad/s], [s]

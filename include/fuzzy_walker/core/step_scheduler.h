@@ -35,5 +35,27 @@ class StepScheduler {
   double sample_interval_;
 };
 
+/// How long a stage itself did not run: the gaps between its own callbacks beyond `expected_gap` (its watchdog
+/// timer's period with a margin), summed. A stage that stalls (the process descheduled on a loaded computer)
+/// finds every input old when it resumes, and the first callback to run may be a command or a tick, not the
+/// queued samples. The age of an input less the stall since it arrived is how long its source was silent while
+/// the stage was looking, which is what a staleness timeout judges. While the stage runs, its watchdog timer
+/// keeps the gaps short, so a source that stops is still caught one timeout after its last sample.
+class StallClock {
+ public:
+  /// expected_gap [s] > 0: a gap between callbacks up to this is no stall.
+  explicit StallClock(double expected_gap);
+  /// A callback runs at `now` [s]: returns the stall total up to now [s], to keep as an input's mark or to
+  /// pass to since(). A clock that went back counts no stall.
+  double onCallback(double now);
+  /// The stall between an input's mark (onCallback's value when it arrived) and the latest callback [s, >= 0].
+  double since(double mark) const { return total_ > mark ? total_ - mark : 0.0; }
+
+ private:
+  double expected_gap_;
+  bool have_{false};
+  double last_{0}, total_{0};
+};
+
 }  // namespace core
 }  // namespace fuzzy_walker

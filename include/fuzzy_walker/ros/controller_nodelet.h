@@ -28,8 +28,13 @@ class ControllerNodelet : public nodelet::Nodelet {
   /// Builds the core configuration from `c`; false with the reason if it is inconsistent.
   virtual bool apply(const Config& c, std::string* why) = 0;
   /// Adds what the derived controller knows (e.g. the abduction) to the input of this period.
-  /// `now` is on the guard clock (guard_clock.h); `lateness` as freshWithin() takes it.
-  virtual void complete(core::ControlInput* /*in*/, double /*now*/, double /*lateness*/) {}
+  /// `now` is on the guard clock (guard_clock.h); `tick_lateness`: how late a timer tick runs (0 on a sample).
+  /// An input's freshness discounts the larger of it and stallSince() the input's mark (freshWithin()).
+  virtual void complete(core::ControlInput* /*in*/, double /*now*/, double /*tick_lateness*/) {}
+  /// Every callback of the controller calls this at `now` (guard clock); the value is the input's mark.
+  double markCallback(double now) { return stall_->onCallback(now); }
+  /// How long this controller did not run since an input's mark [s] (core::StallClock).
+  double stallSince(double mark) const { return stall_->since(mark); }
   virtual std::string commandTopic() const = 0;
   virtual std::string stateTopic() const = 0;
 
@@ -46,6 +51,8 @@ class ControllerNodelet : public nodelet::Nodelet {
       return;
     }
     scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::PerPeriod));
+    // the watchdog timer runs every period, so a gap of two is this process not running (core::StallClock)
+    stall_.reset(new core::StallClock(2.0 / rate_));
     cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>(commandTopic(), 10);
     state_pub_ = nh.advertise<ControllerState>(stateTopic(), 10);
     server_ = std::make_shared<dynamic_reconfigure::Server<Config>>(config_mutex_, getPrivateNodeHandle());
@@ -95,6 +102,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     handle_ = msg;
     const double now = guardNow();
     handle_received_ = now;
+    handle_mark_ = markCallback(now);
     if (scheduler_->onSample(now)) step(now);
   }
 
@@ -103,16 +111,19 @@ class ControllerNodelet : public nodelet::Nodelet {
   void tick(double lateness) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const double now = guardNow();
+    markCallback(now);
     if (scheduler_->onTimer(now)) step(now, lateness);
   }
 
   // A handle sample is fresh within handle_timeout of its arrival, on the guard clock, so neither a wall-clock
   // step nor a gap longer than that makes old input count; a negative age (the clock went back under a
-  // simulated clock) is no fresher. A late timer tick does not count its own lateness: after a stall of this
-  // process the tick and the queued samples race, and the stall is not the sensor's fault (freshWithin).
-  void step(double now, double lateness = 0.0) {
+  // simulated clock) is no fresher. A stall of this process is not the sensor's fault: after one, the tick and
+  // the queued samples race, so the age does not count how long this controller did not run since the sample
+  // arrived, nor a late tick's lateness (freshWithin, core::StallClock).
+  void step(double now, double tick_lateness = 0.0) {
     const double dt = scheduler_->step(now);
     core::ControlInput in;
+    const double lateness = std::max(tick_lateness, stallSince(handle_mark_));
     in.handle_valid = handle_ && guard_.applied() && freshWithin(now, handle_received_, lateness, handle_timeout_);
     if (in.handle_valid) {
       in.push_force = handle_->push_force;
@@ -120,7 +131,7 @@ class ControllerNodelet : public nodelet::Nodelet {
       in.grip_torque = handle_->grip_torque;
       in.contact = contactOf(*handle_);
     }
-    complete(&in, now, lateness);
+    complete(&in, now, tick_lateness);
     const core::ControlOutput out = controller_.step(in, dt);
     ++steps_;
     last_handle_valid_ = in.handle_valid;
@@ -166,6 +177,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<core::StepScheduler> scheduler_;
   HandleInput::ConstPtr handle_;
   double handle_received_{0.0};
+  std::unique_ptr<core::StallClock> stall_;
+  double handle_mark_{0.0};  // the stall total when the handle sample arrived
   ros::Publisher cmd_pub_, state_pub_;
   ros::Subscriber handle_sub_;
   GuardTimer timer_;
