@@ -66,6 +66,7 @@ add_library(${PROJECT_NAME}_core
   src/core/fuzzy_engine.cpp
   src/core/user_profile.cpp
   src/core/walker_controller.cpp
+  src/core/middle_adaptation.cpp
   src/core/ranger_protocol.cpp
   src/core/ackermann.cpp
   src/core/rdt_protocol.cpp

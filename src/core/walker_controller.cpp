@@ -35,6 +35,7 @@ std::string validate(const WalkerControllerParams& p) {
   else if (!std::isfinite(p.max_angular) || p.max_angular < 0.0) w << "max_angular must be finite and >= 0";
   else if (p.torque_source != TorqueSource::Sensor && p.torque_source != TorqueSource::Grip)
     w << "torque_source must be sensor or grip";
+  else return validate(p.adaptation);
   return w.str();
 }
 
@@ -46,6 +47,7 @@ bool WalkerController::configure(const WalkerControllerParams& params, const Fuz
     return false;
   }
   engine_.configure(fis);
+  adaptation_.configure(params.adaptation, fis.angle[MIDDLE].center);
   linear_.setParams(params.linear);  // keeps the state: retuning while walking does not jolt the walker
   angular_.setParams(params.angular);
   if (!configured_ || static_cast<std::size_t>(params.torque_window) != torque_filter_.window())
@@ -57,6 +59,8 @@ bool WalkerController::configure(const WalkerControllerParams& params, const Fuz
   if (error) error->clear();
   return true;
 }
+
+void WalkerController::resetAdaptation() { adaptation_.reset(); }
 
 void WalkerController::reset() {
   linear_.reset();
@@ -70,6 +74,7 @@ ControlOutput WalkerController::step(const ControlInput& in, double dt) {
     out.note = "not configured";
     return out;
   }
+  out.middle_centre_deg = adaptation_.centre();
   const double torque = params_.torque_source == TorqueSource::Grip ? in.grip_torque : in.yaw_torque;
   const bool input_ok = in.handle_valid && std::isfinite(in.push_force) && std::isfinite(torque);
   if (!input_ok || in.contact != Contact::Held) {
@@ -88,8 +93,14 @@ ControlOutput WalkerController::step(const ControlInput& in, double dt) {
   if (law_ == SteeringLaw::Admittance) {
     w = angular_.step(out.torque_filtered, dt);
   } else if (in.angle_valid && std::isfinite(in.angle_deg)) {
-    out.fuzzy = engine_.infer(out.torque_filtered, in.angle_deg);
+    // the terms as calibrated, moved by what the adaptation learnt (0 while it is off)
+    out.fuzzy = engine_.infer(out.torque_filtered, in.angle_deg - adaptation_.offset());
     w = out.fuzzy.valid ? out.fuzzy.turn_rate_dps * M_PI / 180.0 : 0.0;  // the engine's universe is in deg/s
+    if (out.fuzzy.valid) {  // learns from this period for the next one
+      const double limited = std::max(-params_.max_angular, std::min(params_.max_angular, w));
+      adaptation_.step(engine_.system().angle, in.angle_deg, in.push_force, limited * 180.0 / M_PI, dt);
+      out.adapting = adaptation_.learning();
+    }
   } else {
     out.note = "abduction invalid: straight only";
   }

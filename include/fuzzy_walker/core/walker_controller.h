@@ -9,6 +9,7 @@
 #include "fuzzy_walker/core/contact.h"
 #include "fuzzy_walker/core/filters.h"
 #include "fuzzy_walker/core/fuzzy_engine.h"
+#include "fuzzy_walker/core/middle_adaptation.h"
 
 namespace fuzzy_walker {
 namespace core {
@@ -34,6 +35,7 @@ struct WalkerControllerParams {
   double max_reverse{0.1};                   // [m/s] backward (magnitude)
   double max_angular{M_PI / 2};              // [rad/s] (90 deg/s)
   TorqueSource torque_source{TorqueSource::Sensor};
+  MiddleAdaptationParams adaptation;  // of the fuzzy law's Middle abduction centre; off by default
 };
 /// Empty when usable, else why not.
 std::string validate(const WalkerControllerParams& p);
@@ -53,6 +55,8 @@ struct ControlOutput {
   double angular{0.0};      // [rad/s], positive = left (REP-103)
   double torque_filtered{0.0};  // [N m] the torque_source's torque, averaged over torque_window
   FuzzyEngine::Result fuzzy;  // filled when the fuzzy law ran
+  double middle_centre_deg{0.0};  // the Middle abduction centre in force: calibrated + MiddleAdaptation offset
+  bool adapting{false};           // the adaptation learnt in this period
   std::string note;           // why the output is zero or limited
 };
 
@@ -64,6 +68,10 @@ class WalkerController {
   SteeringLaw law() const { return law_; }
   const WalkerControllerParams& params() const { return params_; }
   const FuzzyEngine& engine() const { return engine_; }
+  const MiddleAdaptation& adaptation() const { return adaptation_; }
+  /// The Middle centre back to the calibrated one (explicit; nothing else resets what the adaptation learnt but
+  /// switching it off or loading another calibrated centre).
+  void resetAdaptation();
 
   /// One period of dt [s]. A stale or non-finite handle input, or a contact that is not Held, commands zero
   /// and resets the laws (motion resumes from rest, as the safety supervisor's does: a hand that may be leaving
@@ -80,6 +88,7 @@ class WalkerController {
   Admittance linear_, angular_;
   MovingAverage torque_filter_{5};
   FuzzyEngine engine_;
+  MiddleAdaptation adaptation_;
   SteeringLaw law_{SteeringLaw::Fuzzy};
   bool configured_{false};
   bool running_{false};  // the laws hold state from a valid, held input
