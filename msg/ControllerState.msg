@@ -14,3 +14,7 @@ float64 angular_z_dps          # [deg/s] commanded
 string note                    # why the command is limited or zero, empty when not
 uint8 contact                  # HandleInput CONTACT_* of the sample behind the command (RELEASED when stale)
 uint32 resets                  # how often the laws were reset (stale input or contact lost while running) since start
+bool adaptation                # the online adaptation of the abduction terms is on (fuzzy law; adapt_middle)
+float64 middle_centre_deg      # [deg] Middle abduction centre in force: the calibrated one + middle_offset_deg
+float64 middle_offset_deg      # [deg] how far the adaptation moved the abduction terms (0 while it is off)
+bool adapting                  # the adaptation learnt in this period (confident straight walking)

@@ -1,6 +1,8 @@
 // The paper's controller: v from the push force through L(s), omega from fuzzy(torque, abduction). The steering
 // law is switchable live (controller: fuzzy | admittance) so one session can A/B both on cmd/vel.
 #include <pluginlib/class_list_macros.hpp>
+#include <sstream>
+#include <std_srvs/Trigger.h>
 
 #include "fuzzy_walker/Abduction.h"
 #include "fuzzy_walker/FuzzyControllerConfig.h"
@@ -29,7 +31,21 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
                  side_ == core::Side::Left ? " (rule table mirrored)" : "");
     abduction_sub_ = getNodeHandle().subscribe("intent/abduction", 5, &FuzzyControllerNodelet::abductionCb, this,
                                                 ros::TransportHints().tcpNoDelay());
+    // a new participant or session on the same launch: the calibrated terms back, the adaptation stays on
+    reset_srv_ = getPrivateNodeHandle().advertiseService("reset_adaptation", &FuzzyControllerNodelet::resetAdaptation, this);
     start();
+  }
+
+  bool resetAdaptation(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    const double was = controller_.adaptation().offset();
+    controller_.resetAdaptation();
+    res.success = true;
+    std::ostringstream m;
+    m << "abduction terms back to the calibration (the adaptation had moved them " << was << " deg)";
+    res.message = m.str();
+    NODELET_INFO("fuzzy_controller: %s", res.message.c_str());
+    return true;
   }
 
   bool apply(const FuzzyControllerConfig& c, std::string* why) override {
@@ -39,7 +55,7 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
       return false;
     }
     const core::FuzzySystem f = fuzzySystem(c, side_);
-    if (!controller_.configure(controllerParams(c), f, why)) return false;
+    if (!controller_.configure(fuzzyControllerParams(c), f, why)) return false;
     if (law != controller_.law()) {
       NODELET_INFO("fuzzy_controller: steering law now %s", c.controller.c_str());
       controller_.reset();  // the two laws keep different state; start the new one from rest
@@ -70,6 +86,7 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
   double abduction_received_{0.0};
   double abduction_mark_{0.0};  // the stall total when the abduction arrived
   ros::Subscriber abduction_sub_;
+  ros::ServiceServer reset_srv_;
 };
 
 }  // namespace fuzzy_walker

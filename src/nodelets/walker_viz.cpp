@@ -221,6 +221,12 @@ class WalkerVizNodelet : public nodelet::Nodelet {
                       state_->rule_activation[order[i]]);
         rules += r;
       }
+      if (state_->controller == "fuzzy" && state_->adaptation) {  // where the adaptation has moved the terms
+        char r[96];
+        std::snprintf(r, sizeof(r), "\nadaptation: Middle %.1f deg (%+.1f)%s", state_->middle_centre_deg,
+                      state_->middle_offset_deg, state_->adapting ? " learning" : "");
+        rules += r;
+      }
       int best = 2;
       for (int k = 0; k < 5; ++k)
         if (state_->steer_strength[k] > state_->steer_strength[best]) best = k;

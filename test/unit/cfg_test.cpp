@@ -72,7 +72,7 @@ TEST(FuzzyControllerCfg, EveryWidthLimitAndAdmittanceTheCfgOffersIsAccepted) {
                                                                                : FuzzyControllerConfig::__getMax__(), n);
       core::WalkerController wc;
       std::string why;
-      EXPECT_TRUE(wc.configure(controllerParams(c), fuzzySystem(c, core::Side::Right), &why))
+      EXPECT_TRUE(wc.configure(fuzzyControllerParams(c), fuzzySystem(c, core::Side::Right), &why))
           << n << " at its cfg " << bound << " is refused by the core: " << why;
       ++checked;
     }
@@ -82,6 +82,34 @@ TEST(FuzzyControllerCfg, EveryWidthLimitAndAdmittanceTheCfgOffersIsAccepted) {
   FuzzyControllerConfig zero = d;
   zero.angle_middle_width = 0.0;
   EXPECT_FALSE(core::validate(fuzzySystem(zero, core::Side::Right)).empty());
+}
+
+// One name per concept: each adapt_* key reaches its core::MiddleAdaptationParams field, and the cfg's defaults
+// are the core's (off, so a profile run as published is the paper's law).
+TEST(FuzzyControllerCfg, AdaptationKeysAreTheCores) {
+  const FuzzyControllerConfig d = FuzzyControllerConfig::__getDefault__();
+  const core::MiddleAdaptationParams core_default, from_cfg = adaptationParams(d);
+  EXPECT_FALSE(from_cfg.enabled);
+  EXPECT_EQ(from_cfg.enabled, core_default.enabled);
+  EXPECT_DOUBLE_EQ(from_cfg.time_constant, core_default.time_constant);
+  EXPECT_DOUBLE_EQ(from_cfg.max_offset, core_default.max_offset);
+  EXPECT_DOUBLE_EQ(from_cfg.max_turn_rate, core_default.max_turn_rate);
+  EXPECT_DOUBLE_EQ(from_cfg.min_push, core_default.min_push);
+  EXPECT_DOUBLE_EQ(from_cfg.hold_time, core_default.hold_time);
+  FuzzyControllerConfig c = d;
+  c.adapt_middle = true;
+  c.adapt_time_constant = 11.0;
+  c.adapt_max_offset = 2.5;
+  c.adapt_max_turn_rate = 7.0;
+  c.adapt_min_push = 3.0;
+  c.adapt_hold_time = 0.5;
+  const core::MiddleAdaptationParams p = fuzzyControllerParams(c).adaptation;
+  EXPECT_TRUE(p.enabled);
+  EXPECT_DOUBLE_EQ(p.time_constant, 11.0);
+  EXPECT_DOUBLE_EQ(p.max_offset, 2.5);
+  EXPECT_DOUBLE_EQ(p.max_turn_rate, 7.0);
+  EXPECT_DOUBLE_EQ(p.min_push, 3.0);
+  EXPECT_DOUBLE_EQ(p.hold_time, 0.5);
 }
 
 TEST(AdmittanceCfg, EveryRangeIsAccepted) {

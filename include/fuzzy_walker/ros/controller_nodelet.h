@@ -86,6 +86,8 @@ class ControllerNodelet : public nodelet::Nodelet {
     d.add("angle_valid", last_angle_valid_);
     d.add("note", last_note_);
     d.add("law_resets", controller_.resets());
+    d.add("adaptation", controller_.params().adaptation.enabled);
+    d.addf("middle_offset_deg", "%.2f", controller_.adaptation().offset());
   }
 
   // An inconsistent set is refused whole and the configuration in force reported back (core::ReconfigureGuard).
@@ -163,6 +165,10 @@ class ControllerNodelet : public nodelet::Nodelet {
     s->note = out.note;
     s->contact = static_cast<uint8_t>(in.contact);
     s->resets = static_cast<uint32_t>(controller_.resets());
+    s->adaptation = controller_.params().adaptation.enabled;
+    s->middle_centre_deg = out.middle_centre_deg;
+    s->middle_offset_deg = controller_.adaptation().offset();
+    s->adapting = out.adapting;
     state_pub_.publish(ControllerState::ConstPtr(s));
   }
 

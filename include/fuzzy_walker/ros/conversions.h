@@ -66,6 +66,27 @@ core::WalkerControllerParams controllerParams(const Config& c) {
   return p;
 }
 
+/// The adaptation group of a FuzzyControllerConfig (adapt_*: core::MiddleAdaptationParams).
+template <class Config>
+core::MiddleAdaptationParams adaptationParams(const Config& c) {
+  core::MiddleAdaptationParams p;
+  p.enabled = c.adapt_middle;
+  p.time_constant = c.adapt_time_constant;
+  p.max_offset = c.adapt_max_offset;
+  p.max_turn_rate = c.adapt_max_turn_rate;
+  p.min_push = c.adapt_min_push;
+  p.hold_time = c.adapt_hold_time;
+  return p;
+}
+
+/// All a FuzzyControllerConfig gives the controller: controllerParams() and the adaptation.
+template <class Config>
+core::WalkerControllerParams fuzzyControllerParams(const Config& c) {
+  core::WalkerControllerParams p = controllerParams(c);
+  p.adaptation = adaptationParams(c);
+  return p;
+}
+
 /// The profile part of a FuzzyControllerConfig: the cfg keys are the profile's names (angle_low_center, ...).
 template <class Config>
 core::UserProfile userProfile(const Config& c, core::Side side) {
