@@ -29,7 +29,8 @@ void MiddleAdaptation::configure(const MiddleAdaptationParams& p, double calibra
 
 void MiddleAdaptation::reset() {
   offset_ = 0.0;
-  confident_for_ = 0.0;
+  straight_for_ = 0.0;
+  turn_average_ = 0.0;
   learning_ = false;
 }
 
@@ -38,20 +39,22 @@ double MiddleAdaptation::step(const std::array<GaussianTerm, 3>& angle, double a
   learning_ = false;
   if (!p_.enabled || !(dt > 0.0) || !std::isfinite(dt) || !std::isfinite(angle_deg) || !std::isfinite(push) ||
       !std::isfinite(turn_rate_dps)) {
-    confident_for_ = 0.0;
+    straight_for_ = turn_average_ = 0.0;
     return offset_;
   }
-  // Middle the strongest angle term, as the law in force reads the abduction: the user means straight
+  // walking straight: a sustained push, and the turn rate small on average over hold_time
+  turn_average_ += (p_.hold_time > 0.0 ? 1.0 - std::exp(-dt / p_.hold_time) : 1.0) * (turn_rate_dps - turn_average_);
+  const bool straight = push >= p_.min_push && std::fabs(turn_average_) <= p_.max_turn_rate;
+  straight_for_ = straight ? straight_for_ + dt : 0.0;
+  if (straight_for_ < p_.hold_time) return offset_;
+  // and Middle the strongest angle term now, as the law in force reads the abduction: the user means straight
   const double a = angle_deg - offset_;
   auto membership = [&](int i) {
     const double z = (a - angle[i].center) / angle[i].width;
     return std::exp(-0.5 * z * z);
   };
   const double m = membership(MIDDLE);
-  const bool confident = m >= membership(LOW) && m >= membership(HIGH) && push >= p_.min_push &&
-                         std::fabs(turn_rate_dps) <= p_.max_turn_rate;
-  confident_for_ = confident ? confident_for_ + dt : 0.0;
-  if (confident_for_ < p_.hold_time) return offset_;
+  if (m < membership(LOW) || m < membership(HIGH)) return offset_;
   learning_ = true;
   // first-order tracking of the posture, exact for a constant posture over dt
   offset_ += (1.0 - std::exp(-dt / p_.time_constant)) * (angle_deg - centre());

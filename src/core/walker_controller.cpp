@@ -33,6 +33,8 @@ std::string validate(const WalkerControllerParams& p) {
   else if (!std::isfinite(p.max_linear) || p.max_linear < 0.0) w << "max_linear must be finite and >= 0";
   else if (!std::isfinite(p.max_reverse) || p.max_reverse < 0.0) w << "max_reverse must be finite and >= 0";
   else if (!std::isfinite(p.max_angular) || p.max_angular < 0.0) w << "max_angular must be finite and >= 0";
+  else if (!std::isfinite(p.turn_time_constant) || p.turn_time_constant < 0.0 || p.turn_time_constant > 10.0)
+    w << "turn_time_constant must be in [0, 10] s";
   else if (p.torque_source != TorqueSource::Sensor && p.torque_source != TorqueSource::Grip)
     w << "torque_source must be sensor or grip";
   else return validate(p.adaptation);
@@ -66,6 +68,7 @@ void WalkerController::reset() {
   linear_.reset();
   angular_.reset();
   torque_filter_.reset();
+  turn_smoothed_ = 0.0;
 }
 
 ControlOutput WalkerController::step(const ControlInput& in, double dt) {
@@ -96,6 +99,10 @@ ControlOutput WalkerController::step(const ControlInput& in, double dt) {
     // the terms as calibrated, moved by what the adaptation learnt (0 while it is off)
     out.fuzzy = engine_.infer(out.torque_filtered, in.angle_deg - adaptation_.offset());
     w = out.fuzzy.valid ? out.fuzzy.turn_rate_dps * M_PI / 180.0 : 0.0;  // the engine's universe is in deg/s
+    if (params_.turn_time_constant > 0.0 && std::isfinite(w)) {  // exact for a rate held over dt
+      turn_smoothed_ += (1.0 - std::exp(-dt / params_.turn_time_constant)) * (w - turn_smoothed_);
+      w = turn_smoothed_;
+    }
     if (out.fuzzy.valid) {  // learns from this period for the next one
       const double limited = std::max(-params_.max_angular, std::min(params_.max_angular, w));
       adaptation_.step(engine_.system().angle, in.angle_deg, in.push_force, limited * 180.0 / M_PI, dt);
@@ -103,6 +110,7 @@ ControlOutput WalkerController::step(const ControlInput& in, double dt) {
     }
   } else {
     out.note = "abduction invalid: straight only";
+    turn_smoothed_ = 0.0;  // straight at once, as without the smoothing: vision loss must not keep a turn
   }
   if (!std::isfinite(w)) w = 0.0;
   out.angular = std::max(-params_.max_angular, std::min(params_.max_angular, w));

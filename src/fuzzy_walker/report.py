@@ -244,9 +244,11 @@ def format_safety(fractions, stops=None):
 
 # ------------------------------------------------------------------ figures
 
-CTRL_ORDER = ["CC", "PC", "PC-paper", "PC-improved", "PC-grip", "PC-spread", "PC-improved-w15"]
+CTRL_ORDER = ["CC", "PC", "PC-paper", "PC-improved", "PC-grip", "PC-spread", "PC-adapt", "PC-all", "PC-improved-w15",
+              "PC-improved-t3"]
 COLOURS = {"CC": "tab:red", "PC": "tab:blue", "PC-paper": "tab:blue", "PC-improved": "tab:green",
-           "PC-grip": "tab:orange", "PC-spread": "tab:purple", "PC-improved-w15": "tab:olive"}
+           "PC-grip": "tab:orange", "PC-spread": "tab:purple", "PC-adapt": "tab:brown", "PC-all": "tab:cyan",
+           "PC-improved-w15": "tab:olive", "PC-improved-t3": "tab:pink"}
 
 
 def plot_task(out_dir, task, per_user, what):
@@ -315,6 +317,28 @@ def format_terms(results, calibrations=CALIBRATIONS):
                 user, rule, source, cw("angle_low"), cw("angle_middle"), cw("angle_high"), cw("torque_negative"),
                 cw("torque_neutral"), cw("torque_positive"), _pct(100 * lo), _pct(100 * hi)))
     return "\n".join(rows) + "\n"
+
+
+def adaptation_summary(states):
+    """What the online adaptation did in one session, from its controller/state messages ((time, msg) list):
+    the Middle offset at the end and its largest magnitude [deg], and the share of periods it learnt in."""
+    on = [m for _, m in states if m.adaptation]
+    if not on:
+        return None
+    return {"final_offset": on[-1].middle_offset_deg, "max_offset": max(abs(m.middle_offset_deg) for m in on),
+            "learning": sum(1 for m in on if m.adapting) / len(on)}
+
+
+def format_adaptation(rows):
+    """rows: {(user, controller): adaptation_summary()} for the controllers with the adaptation on."""
+    if not rows:
+        return ""
+    out = ["**Adaptation.** Where the online adaptation moved the abduction terms in each session [deg], and "
+           "the share of control periods it learnt in (confident straight walking).", "",
+           "| User | Controller | offset at the end | largest offset | learning |", "|---|---|---|---|---|"]
+    for (u, c), a in sorted(rows.items()):
+        out.append("| %s | %s | %+.2f | %.2f | %.0f %% |" % (u, c, a["final_offset"], a["max_offset"], 100 * a["learning"]))
+    return "\n".join(out) + "\n"
 
 
 # ------------------------------------------------------------------ several seeds

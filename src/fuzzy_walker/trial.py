@@ -20,6 +20,7 @@ Exit status: 0 when the protocol ran and the report was written (a trial a virtu
 result, listed in the report), 1 when the graph or the recording failed.
 """
 import argparse
+import collections
 import datetime
 import json
 import math
@@ -40,20 +41,35 @@ from fuzzy_walker.sim.camera import SimCamera
 from fuzzy_walker.sim.skeleton import body18
 
 DT = 0.01  # [s] simulated-clock step: 100 Hz ticks drive the 50 Hz timers of the graph
-REPORT_TOPICS = ("/sim/user", "/cmd/safe", "/safety/state")  # beside the analysis inputs, for the report
+REPORT_TOPICS = ("/sim/user", "/cmd/safe", "/safety/state", "/controller/state")  # beside the analysis inputs, for the report
 TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/controller/state", "/safety/state",
           "/sim/user", "/sim/base_pose"]
 
 
-# The fuzzy controllers Experiment 2 can run: (width rule, torque input) of their calibration
-# (analysis.profile_from). PC-paper is the paper's law and calibration as published.
-VARIANTS = {"PC-paper": ("paper", "sensor"), "PC-improved": ("spread", "grip"),
-            "PC-grip": ("paper", "grip"), "PC-spread": ("spread", "sensor"),
-            "PC-improved-w15": ("spread", "grip")}
-# The abduction filter's window [skeletons] each variant runs with (Abduction.cfg `window`; 5, the default,
-# otherwise): the ablation's row for the latency / noise trade-off at the fuzzy law's input.
-ABDUCTION_WINDOW = {"PC-improved-w15": 15}
+class Variant(collections.namedtuple("Variant", "rule source adapt window turn_time_constant")):
+    """A fuzzy controller Experiment 2 can run: the width rule and torque input of its calibration
+    (analysis.profile_from), whether the online adaptation is on (FuzzyController.cfg adapt_middle, at its
+    defaults), the abduction filter's window [skeletons] (Abduction.cfg `window`) and the smoothing of the
+    fuzzy turn rate [s] (FuzzyController.cfg turn_time_constant)."""
+
+    def describe(self):
+        return "the %s width rule on the %s torque, adaptation %s, abduction window %d, turn smoothing %g s" % (
+            self.rule, self.source, "on" if self.adapt else "off", self.window, self.turn_time_constant)
+
+
 DEFAULT_ABDUCTION_WINDOW = 5
+# PC-paper is the paper's law and calibration as published; PC-improved the product's; the rest the ablation
+# (each change on its own, all together, and the abduction window's latency / noise trade-off).
+W = DEFAULT_ABDUCTION_WINDOW
+VARIANTS = {"PC-paper": Variant("paper", "sensor", False, W, 0.0),
+            "PC-improved": Variant("spread", "grip", False, W, 0.0),
+            "PC-grip": Variant("paper", "grip", False, W, 0.0),
+            "PC-spread": Variant("spread", "sensor", False, W, 0.0),
+            "PC-adapt": Variant("paper", "sensor", True, W, 0.0),
+            "PC-all": Variant("spread", "grip", True, W, 0.0),
+            "PC-improved-w15": Variant("spread", "grip", False, 15, 0.0),
+            "PC-improved-t3": Variant("spread", "grip", False, W, 0.3)}
+ABLATION = "PC-paper,PC-grip,PC-spread,PC-adapt,PC-all,PC-improved,PC-improved-w15,PC-improved-t3"
 
 
 def log(msg):
@@ -165,6 +181,7 @@ class Runner:
         self.camera = SimCamera(np.random.default_rng(args.seed))
         self.sim_time_total = 0.0
         self.wall_in_trials = 0.0
+        self.session_start = 0.0  # [s, simulated] when the current session began (posture drift)
 
     # ---------------------------------------------------------------- clock and I/O
     def advance(self):
@@ -231,6 +248,14 @@ class Runner:
             m.keypoints[j] = k
         self.skel_pub.publish(m)
 
+    def reset_adaptation(self):
+        """The fuzzy controller's abduction terms back to its calibration (FuzzyController reset_adaptation)."""
+        from std_srvs.srv import Trigger
+        self.rospy.wait_for_service("fuzzy_controller/reset_adaptation", timeout=30)
+        answer = self.rospy.ServiceProxy("fuzzy_controller/reset_adaptation", Trigger)()
+        if not answer.success:
+            raise RuntimeError("reset_adaptation failed: %s" % answer.message)
+
     def set_params(self, params, node="fuzzy_controller"):
         import dynamic_reconfigure.client
         client = dynamic_reconfigure.client.Client(node, timeout=30)
@@ -279,7 +304,11 @@ class Runner:
         seed = self.args.seed * 100000 + user_id * 1000 + model.TASKS.index(task) * 100 + rep
         # every fuzzy variant meets the same virtual user: one told the walker reads the shoulder (PC)
         behaviour = "CC" if ctrl == "CC" else "PC"
-        user = model.VirtualUser(ucfg, self.cfg["common"], self.cfg["handle_offset"], task, behaviour, seed)
+        # the optional posture drift runs from the session's start, after the calibration (Experiment 2 only)
+        drift = self.args.posture_drift / 60.0 if ctrl != "CC" else 0.0  # [deg/s]
+        offset = drift * (self.t - self.session_start) if drift else 0.0
+        user = model.VirtualUser(ucfg, self.cfg["common"], self.cfg["handle_offset"], task, behaviour, seed,
+                                 posture_offset=offset, posture_drift=drift)
         self.camera.rng = np.random.default_rng(seed + 7)
         x0, y0, yaw0 = self.pose
         c, s = math.cos(yaw0), math.sin(yaw0)
@@ -452,6 +481,7 @@ def protocol(args, out, env, launch):
         exp = 1 if ctrl == "CC" else 2
         bag = os.path.join(out, "bags", "exp1_user%d.bag" % u if exp == 1 else "exp2_user%d_%s.bag" % (u, ctrl))
         rec = r.start_bag(bag)
+        r.session_start = r.t
         try:
             for task in tasks:
                 for rep in range(1, reps + 1):
@@ -469,7 +499,8 @@ def protocol(args, out, env, launch):
         bags[ctrl][u] = bag
 
     for u in users:
-        r.set_params({"controller": "admittance", "torque_source": "sensor"})
+        r.set_params({"controller": "admittance", "torque_source": "sensor", "adapt_middle": False,
+                      "turn_time_constant": 0.0})
         r.set_params({"window": DEFAULT_ABDUCTION_WINDOW}, node="abduction_estimator")
         session(u, "CC")
         try:
@@ -480,7 +511,7 @@ def protocol(args, out, env, launch):
             incomplete.append("user %d: no Experiment-1 analysis, so no Experiment 2 (%s)" % (u, e))
             continue
         for v in args.variants:
-            rule, source = VARIANTS[v]
+            rule, source = VARIANTS[v].rule, VARIANTS[v].source
             try:
                 profiles[(u, v)] = analysis.profile_from(exp1[u], rule, source)
             except analysis.AnalysisError as e:
@@ -502,8 +533,11 @@ def protocol(args, out, env, launch):
             p = {k: val for k, val in cfg_defaults.items() if k.startswith("rule_")}
             p.update({k: val for k, val in profiles[(u, v)].items() if k != "side"})
             p["controller"] = "fuzzy"
+            p["adapt_middle"] = VARIANTS[v].adapt
+            p["turn_time_constant"] = VARIANTS[v].turn_time_constant
             r.set_params(p)
-            r.set_params({"window": ABDUCTION_WINDOW.get(v, DEFAULT_ABDUCTION_WINDOW)}, node="abduction_estimator")
+            r.reset_adaptation()  # each session starts from its calibration
+            r.set_params({"window": VARIANTS[v].window}, node="abduction_estimator")
             session(u, v)
     log("trial: %.0f s simulated in %.0f s wall (%.1fx real time)" % (
         r.sim_time_total, time.monotonic() - wall_start, r.sim_time_total / max(1e-9, time.monotonic() - wall_start)))
@@ -518,7 +552,7 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=No
     incomplete_by = incomplete_by or {}
     ctrls = ["CC"] + args.variants
     nan_entry = {"mean": float("nan"), "sd": float("nan"), "abs": float("nan"), "n": 0}
-    t3, motion, first, safety, stops = {}, {}, {}, {}, {}
+    t3, motion, first, safety, stops, adaptation = {}, {}, {}, {}, {}, {}
     for u in args.users:
         t3[u] = {}
         for ctrl in ctrls:
@@ -530,6 +564,9 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=No
             safety[(u, ctrl)] = report.safety_fractions(raw["/safety/state"])
             trials = report.trials_from(raw["/sim/user"], raw["/cmd/safe"])
             stops[(u, ctrl)] = report.false_stops(trials, raw["/safety/state"])
+            adapted = report.adaptation_summary(raw.get("/controller/state", []))
+            if adapted is not None and ctrl != "CC":
+                adaptation[(u, ctrl)] = adapted
             for d in "LSR":
                 t3[u][(d, ctrl)] = report.table3_entry(trials, d)
             for task, m in report.motion_metrics(trials).items():
@@ -564,22 +601,24 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=No
                  " ".join(sys.argv), args.reps, ",".join(map(str, args.users)), ",".join(args.tasks), args.seed,
                  args.speed),
              "", "Controllers: CC, the conventional torque-only admittance law (Experiment 1); %s." % "; ".join(
-                 "%s, the fuzzy law with the %s width rule on the %s torque, abduction window %d" % (
-                     (v,) + VARIANTS[v] + (ABDUCTION_WINDOW.get(v, DEFAULT_ABDUCTION_WINDOW),))
-                 for v in args.variants),
+                 "%s, the fuzzy law with %s" % (v, VARIANTS[v].describe()) for v in args.variants),
+             "", "Posture drift after calibration (Experiment 2 only): %s." % (
+                 "%.2f deg/min, carried over each session's trials" % args.posture_drift if args.posture_drift
+                 else "none (the default)"),
              "", "## Experiment 1 (conventional controller)", "",
              report.format_table1({u: exp1[u] for u in args.users if u in exp1}),
              report.format_table2({u: exp1[u] for u in args.users if u in exp1}),
              "Thresholds derived per user and variant: `thresholds/userN_<variant>.yaml`.", ""]
     lines += [report.format_terms({u: exp1[u] for u in args.users if u in exp1},
-                                  [VARIANTS[v] for v in args.variants])]
+                                  sorted({(VARIANTS[v].rule, VARIANTS[v].source) for v in args.variants}))]
     lines += ["## Experiment 2 (the fuzzy controllers with those thresholds)", "",
               report.format_table3(t3, ctrls)]
     for v in args.variants:
         ok, missed = lowered[v]
         lines.append("%s lowers the mean |wrist torque| for the straight and right-turn tasks for every user: **%s**."
                      % (v, "yes" if ok else "no: " + ", ".join(missed)))
-    lines += ["", report.format_motion(motion, ctrls), report.format_safety(safety, stops)]
+    lines += ["", report.format_motion(motion, ctrls), report.format_safety(safety, stops),
+              report.format_adaptation(adaptation)]
     for v in goal:
         lines.append(report.format_targets(target_rows[v], v))
     lines += ["## Figures", ""]
@@ -604,6 +643,8 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=No
                "motion": {"%s-%s" % k: v for k, v in motion.items()},
                "safety": {"%s-%s" % k: v for k, v in safety.items()},
                "false_stops": {"%s-%s" % k: v for k, v in stops.items()},
+               "adaptation": {"%s-%s" % k: v for k, v in adaptation.items()},
+               "posture_drift": args.posture_drift,
                "false_stop_count": sum(len(v) for v in stops.values())}
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1, default=float)
@@ -621,7 +662,10 @@ def main():
     ap.add_argument("--seeds", default=None,
                     help="comma-separated seeds: one run each, then the tables over them (seeds.md)")
     ap.add_argument("--variants", default="PC-paper,PC-improved",
-                    help="fuzzy controllers of Experiment 2, comma-separated: %s" % ", ".join(VARIANTS))
+                    help="fuzzy controllers of Experiment 2, comma-separated: %s; 'ablation' for all of them" % (
+                        ", ".join(VARIANTS)))
+    ap.add_argument("--posture-drift", type=float, default=0.0,
+                    help="drift of every virtual user's posture after calibration [deg/min] (default 0: none)")
     ap.add_argument("--out-root", default=os.path.join(os.getcwd(), "fuzzy_walker_trials"))
     ap.add_argument("--rviz", action="store_true", help="show the graph in rviz (also rviz:=true)")
     argv = ["--rviz" if a == "rviz:=true" else a for a in sys.argv[1:] if a != "rviz:=false"]
@@ -631,7 +675,11 @@ def main():
         args.tasks = [t.strip().upper() for t in args.tasks.split(",")]
     except ValueError:
         ap.error("--users takes numbers 1-5")
+    if args.variants == "ablation":
+        args.variants = ABLATION
     args.variants = [v.strip() for v in args.variants.split(",") if v.strip()]
+    if not (math.isfinite(args.posture_drift) and abs(args.posture_drift) <= 5.0):
+        ap.error("--posture-drift is in [-5, 5] deg/min")
     if not args.variants or any(v not in VARIANTS for v in args.variants) or len(set(args.variants)) < len(args.variants):
         ap.error("--variants are one or more of %s" % ", ".join(VARIANTS))
     if any(u not in (1, 2, 3, 4, 5) for u in args.users) or any(t not in model.TASKS for t in args.tasks):

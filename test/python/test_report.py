@@ -89,3 +89,33 @@ def test_seeds_aggregate_to_mean_and_sd():
     assert "seed 2: every trial completes (1 not completed)" in text
     assert "seed 1" not in text.split("Targets missed:")[1]
     assert agg[(1, "CC")]["completed"] == 6
+
+
+def test_every_variant_has_a_place_and_a_colour():
+    from fuzzy_walker import trial
+    for v in ["CC"] + list(trial.VARIANTS):
+        assert v in report.CTRL_ORDER and v in report.COLOURS, v
+    assert set(trial.ABLATION.split(",")) <= set(trial.VARIANTS)
+    # the ablation has each change on its own and all together, against the paper's law
+    paper = trial.VARIANTS["PC-paper"]
+    assert paper == trial.Variant("paper", "sensor", False, trial.DEFAULT_ABDUCTION_WINDOW, 0.0)
+    alone = {v: [f for f in trial.Variant._fields if getattr(trial.VARIANTS[v], f) != getattr(paper, f)]
+             for v in ("PC-grip", "PC-spread", "PC-adapt")}
+    assert alone == {"PC-grip": ["source"], "PC-spread": ["rule"], "PC-adapt": ["adapt"]}
+    assert trial.VARIANTS["PC-all"] == trial.Variant("spread", "grip", True, trial.DEFAULT_ABDUCTION_WINDOW, 0.0)
+
+
+class State:
+    def __init__(self, adaptation, offset, adapting):
+        self.adaptation, self.middle_offset_deg, self.adapting = adaptation, offset, adapting
+
+
+def test_adaptation_summary_reads_the_controller_states():
+    assert report.adaptation_summary([(0.0, State(False, 0.0, False))]) is None  # off: nothing to report
+    states = [(0.0, State(False, 0.0, False)), (1.0, State(True, 0.5, True)), (2.0, State(True, -1.5, False)),
+              (3.0, State(True, 1.0, True)), (4.0, State(True, 1.2, False))]
+    a = report.adaptation_summary(states)
+    assert a == {"final_offset": 1.2, "max_offset": 1.5, "learning": 0.5}
+    text = report.format_adaptation({(3, "PC-all"): a})
+    assert "| 3 | PC-all | +1.20 | 1.50 | 50 % |" in text
+    assert report.format_adaptation({}) == ""

@@ -76,6 +76,24 @@ def test_abduction_follows_table_one_for_straight_walking():
     assert np.std(angles) == pytest.approx(sd, rel=0.15)
 
 
+def test_posture_drift_is_off_by_default_and_moves_every_posture_when_set():
+    def straight_mean(u, t0, t1):
+        return np.mean([u.step(k * 0.01, (0.3 * k * 0.01, 0.0, 0.0), 0.01)["abduction_deg"]
+                        for k in range(int(t0 * 100), int(t1 * 100))])
+    mu = CFG["users"][4]["angle"]["S"][0]
+    assert straight_mean(user(uid=4, seed=3), 0, 600) == pytest.approx(mu, abs=0.6)
+    # 3 deg at the start, 2 deg/min on: the last minute of ten sits near 3 + 19 deg
+    mu = CFG["users"][5]["angle"]["S"][0]  # user 5: the smallest spread, so a minute's mean is sharp
+    drifting = model.VirtualUser(CFG["users"][5], CFG["common"], CFG["handle_offset"], "S", "CC", 3,
+                                 posture_offset=3.0, posture_drift=2.0 / 60.0)
+    assert straight_mean(drifting, 0, 540) == pytest.approx(mu + 3.0 + 9.0, abs=0.3)
+    assert np.mean([drifting.step(k * 0.01, (0.3 * k * 0.01, 0.0, 0.0), 0.01)["abduction_deg"]
+                    for k in range(54000, 60000)]) == pytest.approx(mu + 3.0 + 19.0, abs=0.3)
+    for side, intent in (("L", 1.0), ("R", -1.0)):  # the turning postures move with it
+        assert drifting.abduction_for(intent, 0.0) == pytest.approx(
+            CFG["users"][5]["angle"][side][0] + 3.0 + 2.0 / 60.0 * drifting.elapsed)
+
+
 def test_abduction_intent_maps_onto_the_turn_means():
     u = user(uid=5)
     for side, intent in (("L", 1.0), ("R", -1.0), ("S", 0.0)):

@@ -28,12 +28,10 @@ def test_each_seed_runs_with_the_same_arguments_but_its_seed():
                                               "--seed", "2", "--out-root", "/r"]
 
 
-@pytest.fixture(scope="module")
-def run(tmp_path_factory):
+def run_trial(root, *args):
     if shutil.which("rosrun") is None or not os.environ.get("ROS_PACKAGE_PATH"):
         pytest.skip("needs the built workspace sourced (scripts/run_tests.sh does this)")
-    root = tmp_path_factory.mktemp("trials")
-    p = subprocess.Popen(["rosrun", "fuzzy_walker", "trial", "--users", "5", "--out-root", str(root)],
+    p = subprocess.Popen(["rosrun", "fuzzy_walker", "trial", "--out-root", str(root)] + list(args),
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
     try:
         out, _ = p.communicate(timeout=600)
@@ -43,6 +41,30 @@ def run(tmp_path_factory):
         pytest.fail("the trial did not finish in 10 minutes:\n" + out[-3000:])
     (d,) = [os.path.join(root, x) for x in os.listdir(root)]
     return p.returncode, out, d
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    return run_trial(tmp_path_factory.mktemp("trials"), "--users", "5")
+
+
+def test_adaptation_follows_a_drifting_posture(tmp_path):
+    """The virtual user's posture drifts 1 deg/min upwards after calibration (the option, off by default); the
+    online adaptation moves the abduction terms up after it, within the drift the session accumulated."""
+    rc, out, d = run_trial(tmp_path, "--users", "5", "--variants", "PC-all",
+                           "--posture-drift", "1")
+    assert rc == 0, out[-4000:]
+    s = json.load(open(os.path.join(d, "summary.json")))
+    assert s["posture_drift"] == 1.0
+    a = s["adaptation"]["5-PC-all"]
+    import rosbag
+    with rosbag.Bag(os.path.join(d, "bags", "exp2_user5_PC-all.bag")) as bag:
+        span = bag.get_end_time() - bag.get_start_time()
+    print("posture drift 1 deg/min over a %.0f s session: the adaptation ended at %+.2f deg (largest %.2f), "
+          "learning %.0f %% of the time" % (span, a["final_offset"], a["max_offset"], 100 * a["learning"]))
+    assert a["learning"] > 0.05
+    assert 0.5 < a["final_offset"] <= span / 60.0 + 0.5
+    assert "**Adaptation.**" in open(os.path.join(d, "report.md")).read()
 
 
 def test_trial_runs_both_experiments_and_prints_the_tables(run):

@@ -78,8 +78,17 @@ TEST(MiddleAdaptation, LearnsOnlyFromConfidentStraightWalking) {
   EXPECT_DOUBLE_EQ(walk(a, f, cal + 2.0, 60.0, 16.0, 20.0), cal);  // turning
   EXPECT_DOUBLE_EQ(walk(a, f, cal + 2.0, 60.0, 2.0), cal);          // standing, no push
   EXPECT_DOUBLE_EQ(walk(a, f, f.angle[HIGH].center, 60.0), cal);    // High dominant: a turn posture
-  EXPECT_DOUBLE_EQ(walk(a, f, cal + 2.0, 0.9), cal);                // shorter than the hold time
   EXPECT_DOUBLE_EQ(walk(a, f, NAN, 60.0), cal);
+  a.reset();
+  EXPECT_DOUBLE_EQ(walk(a, f, cal + 2.0, 0.9), cal);  // straight for less than the hold time
+  // a turn rate that flickers around zero is straight on average; one that sits at +-20 deg/s alternately for
+  // whole seconds is not
+  a.reset();
+  for (int k = 0; k < 3000; ++k) a.step(f.angle, cal + 2.0, 16.0, (k % 2 ? 20.0 : -20.0), kDt);
+  EXPECT_GT(a.offset(), 1.0);
+  a.reset();
+  for (int k = 0; k < 3000; ++k) a.step(f.angle, cal + 2.0, 16.0, ((k / 100) % 2 ? 20.0 : -20.0), kDt);
+  EXPECT_DOUBLE_EQ(a.offset(), 0.0);
   EXPECT_DOUBLE_EQ(a.step(f.angle, cal + 2.0, NAN, 0.0, kDt), 0.0);
   EXPECT_FALSE(a.learning());
 }

@@ -202,3 +202,32 @@ TEST(WalkerController, TorqueSourceSelectsTheTorqueTheLawReads) {
   EXPECT_FALSE(grip.configure(params, makeSystem(p), &why));
   EXPECT_NE(why.find("torque_source"), std::string::npos) << why;
 }
+
+// turn_time_constant: 0 (the paper) passes the fuzzy turn rate through; T > 0 follows it first-order, 63 %
+// after T; losing the abduction is straight at once; an absurd value is refused.
+TEST(WalkerController, TurnSmoothingIsFirstOrderAndOffForThePaper) {
+  UserProfile prof;
+  paperProfile(5, &prof);
+  const ControlInput left = held(true, 16.0, 6.0, true, 39.06);  // High x Positive: Sharp Left
+  WalkerController paper = make(SteeringLaw::Fuzzy);
+  const double target = paper.step(left, 0.02).angular;  // the law's output at once
+  ASSERT_GT(target * kRadToDeg, 80.0);
+  WalkerControllerParams p;
+  p.turn_time_constant = 0.3;
+  WalkerController smooth;
+  std::string why;
+  ASSERT_TRUE(smooth.configure(p, makeSystem(prof), &why)) << why;
+  double w = 0.0;
+  for (int k = 0; k < 15; ++k) w = smooth.step(left, 0.02).angular;  // 0.3 s
+  EXPECT_NEAR(w / target, 1.0 - std::exp(-1.0), 0.02);
+  for (int k = 0; k < 150; ++k) w = smooth.step(left, 0.02).angular;
+  EXPECT_NEAR(w, target, 1e-3 * target);
+  ControlInput blind = left;
+  blind.angle_valid = false;
+  EXPECT_DOUBLE_EQ(smooth.step(blind, 0.02).angular, 0.0);
+  for (double bad : {-0.1, 11.0, static_cast<double>(NAN)}) {
+    p.turn_time_constant = bad;
+    EXPECT_FALSE(smooth.configure(p, makeSystem(prof), &why)) << bad;
+    EXPECT_NE(why.find("turn_time_constant"), std::string::npos);
+  }
+}

@@ -19,9 +19,11 @@ struct MiddleAdaptationParams {
   bool enabled{false};         // off: the calibrated centre, exactly
   double time_constant{30.0};  // [s] of confident straight walking to move 63 % of the way to the posture
   double max_offset{5.0};      // [deg] from the calibrated Middle centre
-  double max_turn_rate{5.0};   // [deg/s] |commanded turn rate| below which walking counts as straight
+  double max_turn_rate{5.0};   // [deg/s] |commanded turn rate|, averaged over hold_time, that counts as straight
   double min_push{5.0};        // [N] push that counts as walking
-  double hold_time{1.0};       // [s] the conditions hold this long before it learns (not a passing moment)
+  /// [s] walking straight this long before it learns (not a passing moment); also the averaging time of the
+  /// turn rate, since the fuzzy output flickers with every skeleton and an instant's rate says little.
+  double hold_time{1.0};
 };
 /// Empty when usable, else why not.
 std::string validate(const MiddleAdaptationParams& p);
@@ -42,12 +44,13 @@ class MiddleAdaptation {
   double calibrated() const { return calibrated_; }
   double centre() const { return calibrated_ + offset_; }
   double offset() const { return offset_; }  // [deg] centre - calibrated
-  /// Whether the last step counted as confident straight walking and learnt.
+  /// Whether the last step counted as confident straight walking (walking straight for hold_time, the turn rate
+  /// small on average, Middle the strongest abduction term at this instant) and learnt.
   bool learning() const { return learning_; }
 
  private:
   MiddleAdaptationParams p_;
-  double calibrated_{0.0}, offset_{0.0}, confident_for_{0.0};
+  double calibrated_{0.0}, offset_{0.0}, straight_for_{0.0}, turn_average_{0.0};
   bool have_{false}, learning_{false};
 };
 

@@ -36,6 +36,9 @@ struct WalkerControllerParams {
   double max_angular{M_PI / 2};              // [rad/s] (90 deg/s)
   TorqueSource torque_source{TorqueSource::Sensor};
   MiddleAdaptationParams adaptation;  // of the fuzzy law's Middle abduction centre; off by default
+  /// [s] first-order smoothing of the fuzzy law's turn rate; 0, the paper's law, passes it through. The fuzzy
+  /// output follows every flicker of the abduction at once, where A(s) gives the torque law inertia.
+  double turn_time_constant{0.0};
 };
 /// Empty when usable, else why not.
 std::string validate(const WalkerControllerParams& p);
@@ -87,6 +90,7 @@ class WalkerController {
   WalkerControllerParams params_;
   Admittance linear_, angular_;
   MovingAverage torque_filter_{5};
+  double turn_smoothed_{0.0};  // [rad/s] the fuzzy turn rate after turn_time_constant
   FuzzyEngine engine_;
   MiddleAdaptation adaptation_;
   SteeringLaw law_{SteeringLaw::Fuzzy};

@@ -79,11 +79,12 @@ core::MiddleAdaptationParams adaptationParams(const Config& c) {
   return p;
 }
 
-/// All a FuzzyControllerConfig gives the controller: controllerParams() and the adaptation.
+/// All a FuzzyControllerConfig gives the controller: controllerParams(), the adaptation and the turn smoothing.
 template <class Config>
 core::WalkerControllerParams fuzzyControllerParams(const Config& c) {
   core::WalkerControllerParams p = controllerParams(c);
   p.adaptation = adaptationParams(c);
+  p.turn_time_constant = c.turn_time_constant;
   return p;
 }
 

@@ -111,7 +111,10 @@ class VirtualUser:
     The shoulder follows the same intent under both controllers (Experiment 1 measures exactly that).
     """
 
-    def __init__(self, params, common, handle_offset, task, controller, seed):
+    def __init__(self, params, common, handle_offset, task, controller, seed, posture_offset=0.0, posture_drift=0.0):
+        """posture_offset [deg] and posture_drift [deg/s]: the optional drift of the user's posture after
+        calibration (off by default): every abduction mean of Table I moves by posture_offset at the trial's start,
+        and on by posture_drift per second of it (the trial runner carries it over a session's trials)."""
         if controller not in CONTROLLERS:
             raise ValueError("controller must be CC or PC (got %r)" % (controller,))
         self.p = dict(common)
@@ -133,6 +136,8 @@ class VirtualUser:
         self.finish_width = 1.0  # [m] the finish line either side of the course
         self.phase_state = "before"
         self.gait_phase = self.rng.uniform(0.0, 2.0 * math.pi)
+        self.posture_offset, self.posture_drift = float(posture_offset), float(posture_drift)
+        self.elapsed = 0.0
 
     def _delayed(self, t):
         """The pose the user perceives now, and the yaw rate seen over the 0.2 s before it."""
@@ -159,7 +164,7 @@ class VirtualUser:
         s, _ = self.course.project(px, py)
         if self.finished_at is None and s_true >= self.course.length and abs(lateral) <= self.finish_width:
             self.finished_at = t
-        elapsed = t - self.t0
+        elapsed = self.elapsed = t - self.t0
         ramp = self.p["ramp_time"]
         if self.finished_at is None:
             envelope = min(1.0, elapsed / ramp)
@@ -237,4 +242,5 @@ class VirtualUser:
         side = "L" if intent >= 0.0 else "R"
         mu_t, sd_t = self.angle[side]
         k = abs(intent)
-        return mu_s + k * (mu_t - mu_s) + ((1.0 - k) * sd_s + k * sd_t) * noise
+        drift = self.posture_offset + self.posture_drift * self.elapsed
+        return drift + mu_s + k * (mu_t - mu_s) + ((1.0 - k) * sd_s + k * sd_t) * noise
