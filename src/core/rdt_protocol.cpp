@@ -126,6 +126,8 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
     offset_ = received;
     last_sensor_ = 0.0;
     learning_ = kLearningRecords;
+    restartWindow();
+    catching_up_ = false;
   }
   const double sensor_time = static_cast<int32_t>(ft_sequence - base_) / ft_rate_;
   const double offset = received - sensor_time;
@@ -137,14 +139,33 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
     last_ = received;
     last_sensor_ = 0.0;
     learning_ = kLearningRecords;
+    restartWindow();
+    catching_up_ = false;
     return received;
   }
+  // a smaller delay that every record has kept for kPersist: the learnt one is too large, follow it down quickly
+  if (offset < offset_) {
+    if (below_ == 0) {
+      below_since_ = sensor_time;
+      below_max_ = offset;
+    }
+    below_max_ = std::max(below_max_, offset);
+    ++below_;
+    if (sensor_time - below_since_ >= kPersist && below_ >= 10) {
+      catching_up_ = true;
+      catch_up_to_ = below_max_;
+      restartWindow();
+    }
+  } else {
+    restartWindow();
+  }
+  if (catching_up_ && offset_ <= catch_up_to_) catching_up_ = false;
   if (offset < offset_) {
     // A smaller delay: the stamps may close up by at most half the sensor time since the last record while the
     // stream's least delay is being learnt (its first records), and by 0.1 % after that (clock drift, as for a
     // larger delay), so a receive clock that stalls (a host clock that stops, a simulated clock delivered late)
     // cannot pull the stamps together: they keep the sensor's spacing.
-    const double share = learning_ > 0 ? 0.5 : 0.001;
+    const double share = learning_ > 0 || catching_up_ ? 0.5 : 0.001;
     const double max_step = share * std::max(0.0, sensor_time - last_sensor_);
     offset_ = std::max(offset, offset_ - max_step);
   } else {

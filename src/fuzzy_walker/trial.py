@@ -428,10 +428,13 @@ def run_seeds(args, argv):
     summaries, rc = [], 0
     for seed in args.seeds:
         before = set(os.listdir(root))
+        child = subprocess.Popen([sys.executable, "-m", "fuzzy_walker.trial"] + seed_argv(argv, seed, root))
         try:
-            code = subprocess.call([sys.executable, "-m", "fuzzy_walker.trial"] + seed_argv(argv, seed, root))
+            code = child.wait()
         except KeyboardInterrupt:
-            log("trial: interrupted; no further seeds")
+            log("trial: interrupted; stopping seed %d's run, no further seeds" % seed)
+            child.send_signal(signal.SIGINT)  # it stops its graph (a second one from the terminal is ignored)
+            child.wait()
             return 1
         rc = rc or code
         made = sorted(set(os.listdir(root)) - before)
@@ -651,6 +654,20 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=No
     return text
 
 
+def interrupt_on_signals():
+    """SIGINT and SIGTERM stop the run the way Ctrl-C does (KeyboardInterrupt: the graph, the recorder and the
+    seeds' processes are stopped, nothing is left running). A process started in the background by a script
+    inherits SIGINT ignored, and Python then leaves it ignored; SIGTERM would end it with the graph orphaned."""
+    stopping = []
+
+    def stop(signum, _frame):
+        if not stopping:  # once: a second signal must not break off the cleanup the first one started
+            stopping.append(signum)
+            raise KeyboardInterrupt("signal %d" % signum)
+    signal.signal(signal.SIGINT, stop)
+    signal.signal(signal.SIGTERM, stop)
+
+
 def main():
     ap = argparse.ArgumentParser(prog="trial", description=__doc__.split("\n\n")[0])
     ap.add_argument("--full", action="store_true", help="the paper's five repetitions per task")
@@ -670,6 +687,7 @@ def main():
     ap.add_argument("--rviz", action="store_true", help="show the graph in rviz (also rviz:=true)")
     argv = ["--rviz" if a == "rviz:=true" else a for a in sys.argv[1:] if a != "rviz:=false"]
     args = ap.parse_args(argv)
+    interrupt_on_signals()
     try:
         args.users = [int(u) for u in args.users.split(",")]
         args.tasks = [t.strip().upper() for t in args.tasks.split(",")]

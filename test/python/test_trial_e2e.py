@@ -188,3 +188,33 @@ def test_no_false_stop_while_the_user_walks(run):
     with rosbag.Bag(os.path.join(d, "bags", "exp1_user5.bag")) as bag:
         loads = [m.vertical_load for _, m, _ in bag.read_messages(["/ft/handle"])]
     assert max(loads) > 15.0 and min(loads) < 5.0  # leaning while walking, nothing while standing between trials
+
+
+def test_a_signal_stops_the_run_and_its_graph(tmp_path):
+    """SIGTERM, or SIGINT even when the run was started from a script with SIGINT ignored, stops the run: the
+    graph, the ROS master and the recorder it started are gone, and the exit status says it did not finish."""
+    if shutil.which("rosrun") is None or not os.environ.get("ROS_PACKAGE_PATH"):
+        pytest.skip("needs the built workspace sourced (scripts/run_tests.sh does this)")
+    import time
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        p = subprocess.Popen(["rosrun", "fuzzy_walker", "trial", "--users", "5", "--out-root", str(tmp_path / sig.name)],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+        lines = []
+        deadline = time.monotonic() + 120
+        for line in p.stdout:  # until the first trial is done: the graph, the master and a recorder run
+            lines.append(line)
+            if "exp1 user 5" in line or time.monotonic() > deadline:
+                break
+        assert any("exp1 user 5" in line for line in lines), "".join(lines)[-3000:]
+        os.kill(p.pid, sig)
+        try:
+            out, _ = p.communicate(timeout=90)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            pytest.fail("%s did not stop the run in 90 s" % sig.name)
+        assert p.returncode != 0
+        assert "interrupted" in out and "graph stopped" in out, out[-3000:]
+        time.sleep(2.0)
+        left = subprocess.run(["pgrep", "-s", str(p.pid)], capture_output=True, text=True).stdout.split()
+        assert not left, "%s left processes of the run: %s" % (sig.name, left)

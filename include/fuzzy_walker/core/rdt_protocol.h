@@ -76,9 +76,11 @@ class SequenceTracker {
 /// (counted at the ADC rate) plus the smallest receive delay seen recently. The offset follows a smaller delay by
 /// at most half the sensor time that passed over the first records (learning the least delay), then by at most
 /// 0.1 % of it (a receive clock that stalls does not bunch the stamps), and a larger one at 0.1 % per record (clock
-/// drift); a
-/// jump of more than 0.5 s either way re-anchors (a sensor that restarted its counter, or a receive clock that
-/// was set). Between re-anchors the stamps strictly increase. Times [s] on the caller's receive clock.
+/// drift). A smaller delay that persists, every record below the offset for kPersist of sensor time (a start-up
+/// on a loaded host learnt too large a delay), is followed at half the sensor time again, down to the largest
+/// of those records' offsets: a receive clock stalled for less than kPersist never qualifies. A jump of more than
+/// 0.5 s either way re-anchors (a sensor that restarted its counter, or a receive clock that was set). Between
+/// re-anchors the stamps strictly increase. Times [s] on the caller's receive clock.
 class SampleClock {
  public:
   explicit SampleClock(double ft_rate_hz = 7812.0) : ft_rate_(ft_rate_hz > 0 ? ft_rate_hz : 7812.0) {}
@@ -89,10 +91,17 @@ class SampleClock {
  private:
   double ft_rate_;
   static constexpr int kLearningRecords = 100;
+  static constexpr double kPersist = 0.5;  // [s] of sensor time, shorter than a re-anchoring jump could build
+  void restartWindow() { below_ = 0; }
   bool have_{false};
   uint32_t base_{0};
   double offset_{0}, last_{-1e300}, last_sensor_{0};
   int learning_{0};
+  // the records since the last one at or above the offset: how many, since when, their largest offset
+  long below_{0};
+  double below_since_{0}, below_max_{0};
+  bool catching_up_{false};
+  double catch_up_to_{0};  // the offset the catch-up ends at
 };
 
 }  // namespace rdt
