@@ -361,7 +361,7 @@ def aggregate(summaries):
             for c in ctrls:
                 a = out.setdefault((u, c), {"reduction": {d: [] for d in "LSR"}, "err": [], "err_max": [], "time": [],
                                             "yaw_sd_S": [], "yaw_sd": [], "completed": 0, "trials": 0, "ok": [],
-                                            "rules": {}, "targets_missed": []})
+                                            "rules": {}, "targets_missed": [], "targets": {}})
                 if c != "CC":
                     for d in "LSR":
                         cc, pc = t3.get("%s-CC" % d), t3.get("%s-%s" % (d, c))
@@ -380,9 +380,29 @@ def aggregate(summaries):
                 for rule, f in sf.items():
                     a["rules"].setdefault(rule, []).append(100.0 * f)
                 for row in s.get("targets", {}).get(c, []):
-                    if row["user"] == u and not row["met"]:
+                    if row["user"] != u:
+                        continue
+                    a["targets"].setdefault(row["target"], []).append(bool(row["met"]))
+                    if not row["met"]:
                         a["targets_missed"].append("seed %s: %s (%s)" % (s.get("seed"), row["target"], row["figure"]))
     return out
+
+
+def format_verdicts(agg, ctrl):
+    """The targets of `ctrl` against CC per user, as how many of the seeds met each (aggregate())."""
+    users = sorted(u for (u, c), a in agg.items() if c == ctrl and a["targets"])
+    names = []
+    for u in users:
+        names += [t for t in agg[(u, ctrl)]["targets"] if t not in names]
+    rows = ["", "**Targets of %s** against CC: the seeds that met each, per virtual user." % ctrl, "",
+            "| Target | " + " | ".join("user %s" % u for u in users) + " |", "|---|" + "---|" * len(users)]
+    for t in names:
+        cells = []
+        for u in users:
+            v = agg[(u, ctrl)]["targets"].get(t, [])
+            cells.append("%d/%d%s" % (sum(v), len(v), "" if v and all(v) else " **missed**"))
+        rows.append("| %s | %s |" % (t, " | ".join(cells)))
+    return "\n".join(rows) + "\n"
 
 
 def format_seeds(agg, seeds):
@@ -400,6 +420,8 @@ def format_seeds(agg, seeds):
             u, c, " | ".join(red), _msd(a["err"]), _msd(a["err_max"]), a["completed"], a["trials"],
             _msd(a["time"], "%.1f"), _msd(a["yaw_sd_S"], "%.1f"), _msd(a["yaw_sd"], "%.1f"), _msd(a["ok"], "%.1f"),
             "; " + others if others else ""))
+    rows += [format_verdicts(agg, c) for c in sorted({c for (_, c), a in agg.items() if a["targets"]},
+                                                     key=lambda c: CTRL_ORDER.index(c) if c in CTRL_ORDER else 99)]
     missed = [(u, c, m) for (u, c), a in sorted(agg.items(), key=lambda kv: str(kv[0])) for m in a["targets_missed"]]
     rows += ["", "Targets missed: " + ("none." if not missed else "")]
     rows += ["- user %s, %s, %s" % x for x in missed]

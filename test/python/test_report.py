@@ -89,6 +89,9 @@ def test_seeds_aggregate_to_mean_and_sd():
     assert "seed 2: every trial completes (1 not completed)" in text
     assert "seed 1" not in text.split("Targets missed:")[1]
     assert agg[(1, "CC")]["completed"] == 6
+    # the verdict per target: seed 2 did not complete every trial
+    assert "**Targets of PC-improved**" in text
+    assert "| every trial completes | 1/2 **missed** |" in text
 
 
 def test_every_variant_has_a_place_and_a_colour():
