@@ -165,7 +165,9 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
     // stream's least delay is being learnt (its first records), and by 0.1 % after that (clock drift, as for a
     // larger delay), so a receive clock that stalls (a host clock that stops, a simulated clock delivered late)
     // cannot pull the stamps together: they keep the sensor's spacing.
-    const double share = learning_ > 0 || catching_up_ ? 0.5 : 0.001;
+    // a catch-up after a persistently smaller delay closes up by 5 %: the stamps' rate (what the contact test
+    // differentiates against) stays within 5 % of the sensor's, and 0.35 s is corrected in 7 s
+    const double share = learning_ > 0 ? 0.5 : catching_up_ ? kCatchUpShare : 0.001;
     const double max_step = share * std::max(0.0, sensor_time - last_sensor_);
     offset_ = std::max(offset, offset_ - max_step);
   } else {

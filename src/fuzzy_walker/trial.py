@@ -2,7 +2,8 @@
 """Simulated walker trials reproducing the paper's two experiments, end to end, on the real stack.
 
   rosrun fuzzy_walker trial [--full] [--users 1,2,3,4,5] [--tasks S,SL,SR] [--reps N] [--speed X]
-                            [--seed N | --seeds 1,2,3] [--variants PC-paper,PC-improved] [--out-root DIR] [--rviz]
+                            [--seed N | --seeds 1,2,3] [--variants PC-paper,PC-improved | ablation]
+                            [--posture-drift DEG_PER_MIN] [--out-root DIR] [--rviz]
 
 Starts its own ROS master and launch/sim_trial.launch (simulated Axia80 over RDT/UDP read by the FtDriver
 nodelet, simulated Ranger Mini V3 on the in-process CAN wire behind the RangerBase nodelet, the whole walker
@@ -12,7 +13,9 @@ virtual one-handed users (fuzzy_walker.sim.model) and the camera (fuzzy_walker.s
 2. analysis as in the paper (fuzzy_walker.analysis, the same code as `calibrate`): Tables I and II and, per
    fuzzy variant, the thresholds, written as config/users-style YAML;
 3. Experiment 2: each fuzzy variant with its thresholds, same tasks: PC-paper (the paper's law and
-   calibration) and PC-improved (grip torque, spread widths); PC-grip and PC-spread on request (ablation);
+   calibration) and PC-improved (grip torque, spread widths); the ablation's variants on request
+   (--variants ablation: each change alone, all together, the abduction window, the turn smoothing), and
+   optionally with the virtual users' posture drifting after calibration (--posture-drift);
 4. report.md with Tables I-III for all of them, motion and safety metrics, the targets and PNG figures.
 With --seeds, one such run per seed and seeds.md with the tables over the seeds.
 Everything goes to a new timestamped folder under --out-root; nothing earlier is overwritten.

@@ -185,19 +185,20 @@ TEST(SampleClock, LearningTheDelayNeverBunchesTheStamps) {
 
 // A start-up on a loaded host: the stream's first 150 records arrive 0.35 s late, so that is the least delay
 // learnt; then they arrive 2 ms late (+ up to 1 ms of jitter). Once every record has stayed below the learnt
-// offset for half a second, the stamps close up at half the sensor's pace, and sit on the sensor's clock + 2 ms
-// within a second and a half, never bunched. Before, they closed up by 0.1 % of the sensor's time: six minutes.
+// offset for half a second, the stamps close up by 5 % of the sensor's time (their rate, which the contact test
+// differentiates against, stays within 5 % of the sensor's), and sit on the sensor's clock + 2 ms within ten
+// seconds. Before, they closed up by 0.1 % of the sensor's time: six minutes.
 TEST(SampleClock, ALoadedStartUpIsCorrectedWithinSeconds) {
   rdt::SampleClock clock(1000.0);
   double last = -1.0;
   uint32_t k = 0;
   for (; k < 150; ++k) last = clock.stamp(k, 10.0 + 0.001 * k + 0.35 + 0.0001 * (k % 7));
   ASSERT_NEAR(last, 10.0 + 0.001 * k + 0.35, 0.01);  // learnt the loaded delay
-  for (; k < 5000; ++k) {
+  for (; k < 12000; ++k) {
     const double truth = 10.0 + 0.001 * k;
     const double s = clock.stamp(k, truth + 0.002 + 0.001 * ((k * 7919) % 100) / 100.0);
-    EXPECT_GE(s - last, 0.5 * 0.001 - 1e-9) << k;  // at least half the sensor's spacing
-    if (k > 150 + 1500) {
+    EXPECT_GE(s - last, 0.95 * 0.001 - 1e-9) << k;  // at least 95 % of the sensor's spacing
+    if (k > 150 + 8500) {
       EXPECT_NEAR(s, truth + 0.002, 0.0011) << k;
     }
     last = s;

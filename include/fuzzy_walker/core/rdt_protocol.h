@@ -77,8 +77,8 @@ class SequenceTracker {
 /// at most half the sensor time that passed over the first records (learning the least delay), then by at most
 /// 0.1 % of it (a receive clock that stalls does not bunch the stamps), and a larger one at 0.1 % per record (clock
 /// drift). A smaller delay that persists, every record below the offset for kPersist of sensor time (a start-up
-/// on a loaded host learnt too large a delay), is followed at half the sensor time again, down to the largest
-/// of those records' offsets: a receive clock stalled for less than kPersist never qualifies. A jump of more than
+/// on a loaded host learnt too large a delay), is followed by up to kCatchUpShare of the sensor time, down to
+/// the largest of those records' offsets: a receive clock stalled for less than kPersist never qualifies. A jump of more than
 /// 0.5 s either way re-anchors (a sensor that restarted its counter, or a receive clock that was set). Between
 /// re-anchors the stamps strictly increase. Times [s] on the caller's receive clock.
 class SampleClock {
@@ -92,6 +92,7 @@ class SampleClock {
   double ft_rate_;
   static constexpr int kLearningRecords = 100;
   static constexpr double kPersist = 0.5;  // [s] of sensor time, shorter than a re-anchoring jump could build
+  static constexpr double kCatchUpShare = 0.05;  // stamps then advance at >= 95 % of the sensor's pace
   void restartWindow() { below_ = 0; }
   bool have_{false};
   uint32_t base_{0};
