@@ -90,9 +90,11 @@ class FtDriverNodelet : public nodelet::Nodelet {
 
   bool sendCommand(uint16_t command) { return client_.send(command); }
 
-  // Silence is judged on the monotonic clock (a wall-clock step must not make a silent sensor look alive); the
-  // stamps of the records are ROS time (the wall clock on the walker), placed on the sensor's sample clock.
-  static double monoNow() { return steadySeconds(); }
+  // Silence is judged on the guard clock (guard_clock.h): monotonic on the walker, so a wall-clock step cannot
+  // make a silent sensor look alive; the simulated clock in a simulation, where the simulated sensor's records
+  // follow it, so a stall of the simulation (its clock stands still too) is no silence. The stamps of the records
+  // are ROS time (the wall clock on the walker), placed on the sensor's sample clock.
+  static double monoNow() { return guardNow(); }
   static double wallNow() { return ros::Time::now().toSec(); }
 
   void receiveLoop() {
