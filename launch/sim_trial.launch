@@ -16,12 +16,15 @@
   <param name="/use_sim_time" value="true"/>
   <!-- Under a clock `speed` times faster than the wall, any hiccup of the loaded machine lasts that much
        longer in simulated time, so the freshness limits the supervisor and the controllers judge on that clock
-       (F/T and base health) are scaled by `speed`, to keep their wall-clock meaning. Every other parameter
+       (F/T and base health, the F/T driver's silence) are scaled by `speed`, to keep their wall-clock meaning. Every other parameter
        keeps its default. -->
   <param name="safety_supervisor/ft_timeout" value="$(eval min(0.5, 0.1 * float(speed)))"/>
   <param name="safety_supervisor/base_timeout" value="$(eval min(1.0, 0.3 * float(speed)))"/>
   <param name="fuzzy_controller/handle_timeout" value="$(eval 0.1 * float(speed))"/>
   <param name="admittance_controller/handle_timeout" value="$(eval 0.1 * float(speed))"/>
+  <!-- the F/T driver's silence, judged on the simulated clock too, so a stall of the runner (the clock stands
+       still with it) is no silence, and a late record of the loaded machine counts in wall-clock terms -->
+  <param name="ft_driver/timeout" value="$(eval 0.1 * float(speed))"/>
 
   <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor" output="screen" required="true">
     <param name="rate" value="$(arg ft_rate)"/>
