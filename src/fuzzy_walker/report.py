@@ -401,7 +401,7 @@ def format_verdicts(agg, ctrl):
         for u in users:
             v = agg[(u, ctrl)]["targets"].get(t, [])
             cells.append("%d/%d%s" % (sum(v), len(v), "" if v and all(v) else " **missed**"))
-        rows.append("| %s | %s |" % (t, " | ".join(cells)))
+        rows.append("| %s | %s |" % (t.replace("|", "\\|"), " | ".join(cells)))  # |tau| must not split a cell
     return "\n".join(rows) + "\n"
 
 

@@ -92,6 +92,7 @@ def test_seeds_aggregate_to_mean_and_sd():
     # the verdict per target: seed 2 did not complete every trial
     assert "**Targets of PC-improved**" in text
     assert "| every trial completes | 1/2 **missed** |" in text
+    assert "| S \\|wrist torque\\| reduced >= 80 % | 2/2 |" in text
 
 
 def test_every_variant_has_a_place_and_a_colour():
