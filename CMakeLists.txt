@@ -165,7 +165,8 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml zed_plugins.xml sim_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch cfg config rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/synthetic_inputs scripts/trial scripts/calibrate scripts/preflight
+catkin_install_python(PROGRAMS scripts/synthetic_inputs scripts/trial scripts/calibrate scripts/preflight scripts/session
+  scripts/sim_participant
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # the manager's launch-prefix for realtime_priority:=N, found by walker.launch as $(find fuzzy_walker)/scripts/
 install(PROGRAMS scripts/realtime_exec DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)

@@ -471,3 +471,21 @@ def read_bag(path, extra=()):
             if topic in raw:
                 raw[topic].append((t.to_sec(), msg))
     return {k: (np.array(a), np.array(b)) for k, (a, b) in s.items()}, raw
+
+
+def read_sessions(paths):
+    """The analysis inputs of one participant's session recorded in several bags (one per trial, or a few
+    sessions): their times do not overlap, so the series concatenate, in time order."""
+    merged = None
+    for path in paths:
+        series, _ = read_bag(path)
+        if merged is None:
+            merged = series
+        else:
+            merged = {k: tuple(np.concatenate([merged[k][i], series[k][i]]) for i in (0, 1)) for k in merged}
+    if merged is None:
+        raise AnalysisError("no recording given")
+    for k, (t, v) in merged.items():
+        order = np.argsort(t, kind="stable")
+        merged[k] = (t[order], v[order])
+    return merged

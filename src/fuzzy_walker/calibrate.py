@@ -47,13 +47,7 @@ def main(argv=None):
     except analysis.AnalysisError as e:
         ap.error(str(e))
     try:
-        merged = None
-        for b in a.bags:
-            series, _ = analysis.read_bag(b)
-            if merged is None:
-                merged = series
-            else:  # sessions in several bags: their times do not overlap, so they concatenate
-                merged = {k: tuple(analysis.np.concatenate([merged[k][i], series[k][i]]) for i in (0, 1)) for k in merged}
+        merged = analysis.read_sessions(a.bags)
         result = analysis.analyse(merged, side=a.side, params=params)
         prof = analysis.profile_from(result, a.width_rule, a.torque_source)
     except analysis.AnalysisError as e:

@@ -81,6 +81,72 @@ def trials_from(sim_msgs, cmd_msgs=()):
     return out
 
 
+# ------------------------------------------------------------------ per-trial metrics from a real recording
+
+MOVING_SPEED = 0.05  # [m/s] the walker counts as moving above this (the analysis' moving_speed)
+TURN_RATE = 0.12  # [rad/s] a turn above this smoothed yaw rate (the analysis' turn_rate)
+
+
+def trial_from_recording(handle, odom, cmd, task, controller, user, torque="grip"):
+    """One trial of a participant from what the walker measured: ft/handle, base/odom and cmd/safe as
+    (time, message) lists. The same fields as trials_from gives from the simulation's truth, so the tables and
+    figures are the same code, with these differences, because there is no ground truth:
+    - the wrist torque is ft/handle's grip_torque (torque='grip') or the sensor's yaw torque ('sensor');
+    - the direction of movement (phase) is labelled from the odometry's yaw rate, as the analysis does;
+    - the pose is the odometry's, relative to the pose at the start mark, and the path error is measured
+      against the paper's course for the task laid out from there (so only as good as the odometry and the
+      course on the floor);
+    - steady state is from 2 s after the walker starts moving until it stops or crosses the finish line."""
+    if not handle or not odom:
+        return None
+    ht = np.array([t for t, _ in handle])
+    field = "grip_torque" if torque == "grip" else "yaw_torque"
+    hw = np.array([getattr(m, field) for _, m in handle])
+    ot = np.array([t for t, _ in odom])
+    ox = np.array([m.pose.pose.position.x for _, m in odom])
+    oy = np.array([m.pose.pose.position.y for _, m in odom])
+    oyaw = np.array([2.0 * math.atan2(m.pose.pose.orientation.z, m.pose.pose.orientation.w) for _, m in odom])
+    ov = np.array([m.twist.twist.linear.x for _, m in odom])
+    ow = np.array([m.twist.twist.angular.z for _, m in odom])
+    # on the odometry's samples (50 Hz, like the paper's recording): the torque held from the newest sample
+    idx = np.clip(np.searchsorted(ht, ot, side="right") - 1, 0, len(ht) - 1)
+    wrist = np.where(np.abs(ot - ht[idx]) <= 0.25, hw[idx], np.nan)
+    c, s_ = math.cos(oyaw[0]), math.sin(oyaw[0])
+    dx, dy = ox - ox[0], oy - oy[0]
+    x, y = c * dx + s_ * dy, -s_ * dx + c * dy
+    yaw = np.unwrap(oyaw - oyaw[0])
+    course = model.Course(task)
+    proj = [course.project(a, b) for a, b in zip(x, y)]
+    progress = np.array([p[0] for p in proj])
+    path_error = np.array([p[1] for p in proj])
+    k = max(1, int(round(0.5 * len(ot) / max(1e-9, ot[-1] - ot[0])))) if len(ot) > 1 else 1  # 0.5 s
+    w_s = np.convolve(ow, np.ones(k) / k, mode="same")
+    phase = np.where(w_s > TURN_RATE, "L", np.where(w_s < -TURN_RATE, "R", "S"))
+    moving = np.abs(np.convolve(ov, np.ones(k) / k, mode="same")) > MOVING_SPEED
+    t = ot - ot[0]
+    if moving.any():
+        first, last = np.flatnonzero(moving)[[0, -1]]
+        # the centred smoothing crosses the threshold a little before the walker does: the start is the first
+        # unsmoothed sample above it from there
+        above = np.flatnonzero(np.abs(ov[first:]) > MOVING_SPEED)
+        first = first + (int(above[0]) if len(above) else 0)
+        done = np.flatnonzero(progress >= course.length)
+        finish = done[0] if len(done) else last
+        steady = (t >= t[first] + 2.0) & (np.arange(len(t)) <= min(finish, last)) & np.isfinite(wrist)
+        completion = float(t[done[0]] - t[first]) if len(done) else float("nan")
+        t_lo, t_hi = ot[first] + 2.0, ot[min(finish, last)]
+    else:
+        steady = np.zeros(len(t), dtype=bool)
+        completion, t_lo, t_hi = float("nan"), ot[-1], ot[-1]
+    cmd_t = np.array([tt for tt, _ in cmd])
+    cmd_w = np.array([math.degrees(m.twist.angular.z) for _, m in cmd])
+    sel = (cmd_t >= t_lo) & (cmd_t <= t_hi) if len(cmd_t) else np.zeros(0, dtype=bool)
+    return {"t": t, "stamp": ot, "wrist": wrist, "push": np.full(len(t), np.nan), "phase": phase, "x": x, "y": y,
+            "yaw": yaw, "progress": progress, "path_error": path_error, "steady": steady,
+            "completion_time": completion, "controller": controller, "task": task, "user": user,
+            "yaw_rate_sd": float(np.std(cmd_w[sel], ddof=1)) if sel.sum() > 1 else float("nan")}
+
+
 def table3_entry(trials, direction):
     """Wrist torque samples of one direction of movement over all repetitions of its task."""
     task = DIRECTIONS[direction]
@@ -104,12 +170,13 @@ def _pct(v):
     return "%.1f %%" % v if np.isfinite(v) else "n/a"
 
 
-def format_table3(t3, ctrls=("CC", "PC")):
-    """t3: {user: {(direction, controller): table3_entry}}; ctrls: CC first, then the fuzzy variants."""
+def format_table3(t3, ctrls=("CC", "PC"), hand="right"):
+    """t3: {user: {(direction, controller): table3_entry}}; ctrls: CC first, then the fuzzy variants; hand: the
+    working one."""
     pcs = ctrls[1:]
     head = ["%s-%s" % (d, c) for d in "LSR" for c in ctrls]
-    rows = ["**Table III.** Wrist torque [N m] of the right hand, μ ± σ, conventional (CC) vs %s; |τ| is the "
-            "mean magnitude and the reduction is 1 − |τ|PC / |τ|CC, per direction L / S / R." % ", ".join(pcs), "",
+    rows = ["**Table III.** Wrist torque [N m] of the %s hand, μ ± σ, conventional (CC) vs %s; |τ| is the "
+            "mean magnitude and the reduction is 1 − |τ|PC / |τ|CC, per direction L / S / R." % (hand, ", ".join(pcs)), "",
             "| User | %s | %s |" % (" | ".join(head), " | ".join("reduction %s" % c for c in pcs)),
             "|---|%s" % ("---|" * (len(head) + len(pcs)))]
     for user, e in t3.items():
@@ -251,8 +318,9 @@ COLOURS = {"CC": "tab:red", "PC": "tab:blue", "PC-paper": "tab:blue", "PC-improv
            "PC-improved-w15": "tab:olive", "PC-improved-t3": "tab:pink"}
 
 
-def plot_task(out_dir, task, per_user, what):
-    """per_user: {user: {controller: trial}} (first repetition). what: heading | torque | path."""
+def plot_task(out_dir, task, per_user, what, source="simulated", user_label="user"):
+    """per_user: {user: {controller: trial}} (first repetition). what: heading | torque | path. source: what the
+    figure shows, in its title (simulated, or the participant session's)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -279,11 +347,11 @@ def plot_task(out_dir, task, per_user, what):
             ax.set_xlabel("x [m]")
         else:
             ax.set_xlabel("time [s]")
-        ax.set_title("user %s" % u)
+        ax.set_title("%s %s" % (user_label, u))
         ax.grid(alpha=0.3)
     axes[0][0].legend(fontsize=7)
-    fig.suptitle("%s, task %s (simulated)" % ({"heading": "Walker heading", "torque": "Wrist torque",
-                                               "path": "Path"}[what], task), fontsize=10)
+    fig.suptitle("%s, task %s (%s)" % ({"heading": "Walker heading", "torque": "Wrist torque",
+                                         "path": "Path"}[what], task, source), fontsize=10)
     fig.tight_layout()
     name = "%s_%s.png" % (what, task)
     fig.savefig(os.path.join(out_dir, name), dpi=90)

@@ -37,7 +37,7 @@ import time
 import numpy as np
 import yaml
 
-from fuzzy_walker import analysis, report
+from fuzzy_walker import analysis, controls, report
 from fuzzy_walker.paths import package_file
 from fuzzy_walker.sim import model
 from fuzzy_walker.sim.camera import SimCamera
@@ -260,14 +260,7 @@ class Runner:
             raise RuntimeError("reset_adaptation failed: %s" % answer.message)
 
     def set_params(self, params, node="fuzzy_controller"):
-        import dynamic_reconfigure.client
-        client = dynamic_reconfigure.client.Client(node, timeout=30)
-        got = client.update_configuration(params)  # the configuration in force after the call
-        bad = {k: (v, got.get(k)) for k, v in params.items()
-               if (abs(got.get(k) - v) > 1e-6 if isinstance(v, float) else got.get(k) != v)}
-        if bad:
-            raise RuntimeError("%s refused parameters %s" % (node, bad))
-        client.close()
+        controls.reconfigure(params, node)
 
     # ---------------------------------------------------------------- phases
     def wait_ready(self, timeout=90.0):
@@ -382,21 +375,28 @@ class Runner:
             raise RuntimeError("rosbag record exited %s without writing %s" % (rc, path))
 
 
+def start_sim_graph(logs, speed, rviz=False):
+    """A master of its own on a free port and sim_trial.launch under it, with ROS_HOME and the logs in `logs`; this
+    process's environment points at that master. Returns (environment, the roslaunch Child)."""
+    env = dict(os.environ)
+    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % free_port(socket.SOCK_STREAM)
+    env["ROS_HOME"] = logs
+    env["ROS_LOG_DIR"] = logs
+    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_HOME", "ROS_LOG_DIR")})
+    launch = Child(["roslaunch", "fuzzy_walker", "sim_trial.launch",
+                    "rviz:=%s" % ("true" if rviz else "false"), "speed:=%g" % speed,
+                    "rdt_port:=%d" % free_port(socket.SOCK_DGRAM), "http_port:=%d" % free_port(socket.SOCK_STREAM)],
+                   env, os.path.join(logs, "roslaunch.log"))
+    return env, launch
+
+
 def run(args):
     out = new_run_dir(os.path.abspath(args.out_root))
     os.makedirs(os.path.join(out, "bags"))
     os.makedirs(os.path.join(out, "thresholds"))
     os.makedirs(os.path.join(out, "logs"))
     log("trial: output in %s" % out)
-    env = dict(os.environ)
-    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % free_port(socket.SOCK_STREAM)
-    env["ROS_HOME"] = os.path.join(out, "logs")
-    env["ROS_LOG_DIR"] = os.path.join(out, "logs")
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_HOME", "ROS_LOG_DIR")})
-    launch = Child(["roslaunch", "fuzzy_walker", "sim_trial.launch",
-                    "rviz:=%s" % ("true" if args.rviz else "false"), "speed:=%g" % args.speed,
-                    "rdt_port:=%d" % free_port(socket.SOCK_DGRAM), "http_port:=%d" % free_port(socket.SOCK_STREAM)],
-                   env, os.path.join(out, "logs", "roslaunch.log"))
+    env, launch = start_sim_graph(os.path.join(out, "logs"), args.speed, args.rviz)
     ok = False
     try:
         ok = protocol(args, out, env, launch)
@@ -533,12 +533,7 @@ def protocol(args, out, env, launch):
         for v in args.variants:
             if (u, v) not in profiles:
                 continue
-            # the paper's rule table unless the variant's profile says otherwise (a variant's rules must not
-            # carry over to the next one)
-            from fuzzy_walker.cfg.FuzzyControllerConfig import defaults as cfg_defaults
-            p = {k: val for k, val in cfg_defaults.items() if k.startswith("rule_")}
-            p.update({k: val for k, val in profiles[(u, v)].items() if k != "side"})
-            p["controller"] = "fuzzy"
+            p = controls.fuzzy_params(profiles[(u, v)])  # a variant's rules never carry over to the next
             p["adapt_middle"] = VARIANTS[v].adapt
             p["turn_time_constant"] = VARIANTS[v].turn_time_constant
             r.set_params(p)

@@ -1,6 +1,9 @@
 """The report's three-way tables and the improved controller's target verdicts, on hand-made figures."""
 import math
 
+import numpy as np
+import pytest
+
 from fuzzy_walker import report
 
 
@@ -123,3 +126,41 @@ def test_adaptation_summary_reads_the_controller_states():
     text = report.format_adaptation({(3, "PC-all"): a})
     assert "| 3 | PC-all | +1.20 | 1.50 | 50 % |" in text
     assert report.format_adaptation({}) == ""
+
+
+def _odom(t, x, y, yaw, v, w):
+    from types import SimpleNamespace as N
+    return (t, N(pose=N(pose=N(position=N(x=x, y=y), orientation=N(z=math.sin(yaw / 2), w=math.cos(yaw / 2)))),
+                 twist=N(twist=N(linear=N(x=v), angular=N(z=w)))))
+
+
+def test_a_real_trial_is_measured_from_odometry_and_the_grip_torque():
+    """A participant's SL trial as the walker measures it: 1 s standing, 4 m straight at 0.5 m/s from a start
+    pose that is not the origin, a quarter turn left at 0.5 rad/s, then 4.2 m (past the finish line): the pose is taken relative to the
+    start, the turn is labelled L from the yaw rate, the course is finished, and the torque is the grip's."""
+    import math as m
+    from types import SimpleNamespace as N
+    from fuzzy_walker import report
+    dt, odom, handle, cmd = 0.02, [], [], []
+    x, y, yaw, t = 3.0, -2.0, m.radians(30), 0.0
+    segments = [(1.0, 0.0, 0.0), (8.0, 0.5, 0.0), (m.pi, 0.0, 0.5), (8.4, 0.5, 0.0), (1.0, 0.0, 0.0)]
+    for dur, v, w in segments:
+        for _ in range(int(round(dur / dt))):
+            odom.append(_odom(t, x, y, yaw, v, w))
+            handle.append((t, N(grip_torque=1.5 if w else -0.2, yaw_torque=9.0)))
+            cmd.append((t, N(twist=N(angular=N(z=w)))))
+            x, y, yaw, t = x + v * m.cos(yaw) * dt, y + v * m.sin(yaw) * dt, yaw + w * dt, t + dt
+    d = report.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07")
+    assert abs(d["x"][-1] - 4.0) < 0.1 and abs(d["y"][-1] - 4.2) < 0.1  # relative to the start pose
+    assert abs(m.degrees(d["yaw"][-1]) - 90.0) < 1.0
+    assert np.abs(d["path_error"][d["steady"]]).max() < 0.1
+    turning = d["phase"] == "L"
+    assert 2.5 < turning.sum() * dt < 3.5  # about the 3.1 s of turning
+    # the grip torque, not the sensor's (the 0.5 s yaw-rate smoothing labels a few samples either side as L too)
+    assert set(d["wrist"][turning & d["steady"]]) == {1.5, -0.2}
+    assert np.median(d["wrist"][turning & d["steady"]]) == 1.5
+    assert abs(d["completion_time"] - (8.0 + m.pi + 8.0)) < 0.2  # from the first motion to the finish line
+    e = report.table3_entry({("SL", 1): d}, "L")
+    assert 1.3 < e["mean"] <= 1.5 and e["n"] > 100
+    sensor = report.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07", torque="sensor")
+    assert set(sensor["wrist"][sensor["steady"]]) == {9.0}

@@ -1,0 +1,793 @@
+#!/usr/bin/env python3
+"""A guided session of the paper's protocol with one participant on the running walker (walker.launch).
+
+  rosrun fuzzy_walker session --participant P07 --side right [--tasks S,SL,SR] [--reps 5] [--out-root DIR]
+  rosrun fuzzy_walker session --resume DIR          continue an interrupted session where it stopped
+  rosrun fuzzy_walker session --report DIR          write the session's report again from its folder alone
+
+For the experimenter standing next to the participant. It walks through
+1. Experiment 1: every task x repetition with the conventional controller (CC), one bag per trial;
+2. the participant's comfort rating (Likert 1-5) for that block;
+3. the analysis `calibrate` runs (Tables I and II, the terms) and the profile, or the reason it is refused;
+4. after confirmation, the profile loaded into the running fuzzy controller and the fuzzy law switched on
+   (dynamic_reconfigure), then Experiment 2 with it (PC), and its rating;
+5. the report: Tables I-III, motion, safety, the ratings, heading / torque / path figures (report.md).
+Keys: s start a trial (only when `preflight` passes), e end it, a abort it (discarded, with a reason),
+then k keep, r redo (this attempt is set aside with a reason and the trial comes again) or d discard;
+q quit (resume later with --resume). The session folder holds a participant id, never a name.
+Exit status: 0 done (or quit between trials), 2 bad usage, 3 the calibration refused, 4 the recording failed
+(disk full, recorder gone; everything written before is intact), 5 the graph is not there or not ready,
+130 interrupted (the trial under way is marked and comes again on --resume).
+"""
+import argparse
+import ctypes
+import datetime
+import json
+import math
+import os
+import re
+import select
+import shlex
+import signal
+import subprocess
+import sys
+import termios
+import threading
+import time
+import tty
+
+import numpy as np
+
+from fuzzy_walker import analysis, controls, report
+
+VERSION = 1
+TASK_NAMES = {"S": "straight 5 m", "SL": "straight 4 m then left turn", "SR": "straight 4 m then right turn"}
+CONTROLLERS = {"CC": "conventional controller", "PC": "fuzzy controller"}
+# what the analysis and the report read, the commands and the states; skeletons only on request (privacy)
+TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/cmd/vel", "/controller/state",
+          "/safety/state", "/session/event"]
+SKELETON_TOPICS = ["/body/skeleton"]
+PARTICIPANT = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]{0,31}$")
+EXIT_OK, EXIT_USAGE, EXIT_REFUSED, EXIT_RECORDING, EXIT_GRAPH, EXIT_INTERRUPTED = 0, 2, 3, 4, 5, 130
+FINAL = ("done", "discarded")
+# rosbag record (ROS 1) closes its bag and exits when less than 1 GiB (1073.7 MB) is free (recorder.cpp
+# checkDisk): the session's own floor lies above that, so the session stops a trial and says why first
+ROSBAG_FLOOR_MB = 1100
+DEFAULT_MIN_FREE_MB = 2000  # a plan item with an attempt in one of these is settled
+
+
+class RecordingFailed(Exception):
+    """The disk or the recorder failed; what was written before stays readable."""
+
+
+class Quit(Exception):
+    """The experimenter ends the session between trials (resume later)."""
+
+
+# ------------------------------------------------------------------ the session folder
+
+def plan(tasks, reps):
+    """Every trial of the protocol in order: Experiment 1 (CC) then Experiment 2 (PC), each task x repetition."""
+    return [{"id": "e%d-%s-%d" % (exp, task, rep), "experiment": exp, "controller": ctrl, "task": task,
+             "repetition": rep}
+            for exp, ctrl in ((1, "CC"), (2, "PC")) for task in tasks for rep in range(1, reps + 1)]
+
+
+def fsync_dir(path):
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def write_atomic(path, text):
+    """Write then rename: a crash or a full disk leaves the previous version whole (RecordingFailed on ENOSPC and
+    the like)."""
+    tmp = path + ".tmp"
+    try:
+        with open(tmp, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+        fsync_dir(os.path.dirname(os.path.abspath(path)))
+    except OSError as e:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise RecordingFailed("cannot write %s: %s" % (path, e.strerror or e))
+
+
+class Manifest:
+    """The session's state (manifest.json), written atomically after every change of a trial's status."""
+
+    def __init__(self, folder, data):
+        self.folder, self.data = folder, data
+
+    @classmethod
+    def create(cls, folder, participant, side, tasks, reps, options):
+        data = {"version": VERSION, "participant": participant, "side": side, "tasks": tasks, "repetitions": reps,
+                "created": datetime.datetime.now().isoformat(timespec="seconds"), "options": options,
+                "plan": plan(tasks, reps), "attempts": [], "likert": {}, "calibration": None, "phase": "experiment1"}
+        m = cls(folder, data)
+        m.save()
+        return m
+
+    @classmethod
+    def load(cls, folder):
+        path = os.path.join(folder, "manifest.json")
+        with open(path) as f:
+            data = json.load(f)
+        if data.get("version") != VERSION:
+            raise ValueError("%s is not a session manifest of this version" % path)
+        return cls(folder, data)
+
+    def save(self):
+        write_atomic(os.path.join(self.folder, "manifest.json"), json.dumps(self.data, indent=1, sort_keys=True))
+
+    def attempts_of(self, item_id):
+        return [a for a in self.data["attempts"] if a["id"] == item_id]
+
+    def settled(self, item):
+        return any(a["status"] in FINAL for a in self.attempts_of(item["id"]))
+
+    def next_item(self):
+        return next((i for i in self.data["plan"] if not self.settled(i)), None)
+
+    def kept(self, experiment=None):
+        """The attempts the analysis and the report use: the kept ones, in plan order."""
+        out = []
+        for item in self.data["plan"]:
+            if experiment is not None and item["experiment"] != experiment:
+                continue
+            out += [a for a in self.attempts_of(item["id"]) if a["status"] == "done"]
+        return out
+
+    def mark_interrupted(self):
+        """Attempts a crashed or killed session left recording: marked, set aside, to be run again."""
+        n = 0
+        for a in self.data["attempts"]:
+            if a["status"] == "recording":
+                a["status"] = "interrupted"
+                a["reason"] = "the session stopped during this trial"
+                n += 1
+        if n:
+            self.save()
+        return n
+
+
+def new_folder(root, participant):
+    os.makedirs(root, exist_ok=True)
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+    for i in range(100):
+        d = os.path.join(root, "%s-%s%s" % (participant, stamp, "" if i == 0 else "-%d" % i))
+        try:
+            os.mkdir(d)
+            os.mkdir(os.path.join(d, "bags"))
+            return d
+        except FileExistsError:
+            continue
+    raise RuntimeError("cannot create a session folder under %s" % root)
+
+
+def free_mb(path):
+    st = os.statvfs(path)
+    return st.f_bavail * st.f_frsize / 1e6
+
+
+# ------------------------------------------------------------------ the experimenter's keys
+
+class TerminalKeys:
+    """Single keys from the terminal, with the status line redrawn while waiting."""
+
+    def __init__(self, status):
+        self.status = status
+
+    def choose(self, prompt, options, live=True):
+        print(prompt, flush=True)
+        fd = sys.stdin.fileno()
+        old = termios.tcgetattr(fd)
+        try:
+            tty.setcbreak(fd)
+            while True:
+                if live:
+                    sys.stdout.write("\r\033[K" + self.status())
+                    sys.stdout.flush()
+                ready, _, _ = select.select([sys.stdin], [], [], 0.5)
+                if ready:
+                    key = sys.stdin.read(1).lower()
+                    if key in options:
+                        sys.stdout.write("\r\033[K")
+                        return key
+        finally:
+            termios.tcsetattr(fd, termios.TCSADRAIN, old)
+
+    def text(self, prompt):
+        return input(prompt + " ").strip()
+
+    def wait_idle(self):
+        return True
+
+
+class ScriptKeys:
+    """The same choices from a file: one key or text per line (# comments), and `wait_idle`, which waits until the
+    walker has moved and come to rest again (the scripted experimenter watching the participant finish)."""
+
+    def __init__(self, path, status, idle):
+        with open(path) as f:
+            self.lines = [l.strip() for l in f if l.strip() and not l.lstrip().startswith("#")]
+        self.pos, self.status, self.idle = 0, status, idle
+
+    def _next(self):
+        if self.pos >= len(self.lines):
+            raise Quit("the script ended")
+        line = self.lines[self.pos]
+        self.pos += 1
+        return line
+
+    def choose(self, prompt, options, live=True):
+        print(prompt, flush=True)
+        while True:
+            line = self._next()
+            if line == "wait_idle":
+                if not self.idle():
+                    raise RecordingFailed("script: the walker did not come to rest within the wait")
+                continue
+            if line.lower() in options:
+                print("  %s  [script: %s]" % (self.status(), line), flush=True)
+                return line.lower()
+            raise SystemExit("session: script line %d: %r is not one of %s" % (self.pos, line, "/".join(options)))
+
+    def text(self, prompt):
+        line = self._next()
+        print("%s %s  [script]" % (prompt, line), flush=True)
+        return "" if line == "-" else line
+
+
+# ------------------------------------------------------------------ the running graph
+
+def _die_with_parent():
+    """The recorder gets SIGINT (and closes its bag) when the session dies, even by SIGKILL or a crash."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+    os.setsid()
+
+
+class Graph:
+    """What the session reads from the walker graph (health, safety, abduction, controller) and writes to it."""
+
+    def __init__(self, side):
+        import rospy
+        from fuzzy_walker.msg import Abduction, ControllerState, SafetyState
+        from nav_msgs.msg import Odometry
+        from std_msgs.msg import Bool, String
+        self.rospy = rospy
+        self.lock = threading.Lock()
+        self.state = {}
+        self.side = side
+
+        def keep(key, value):
+            with self.lock:
+                self.state[key] = (time.monotonic(), value)
+        rospy.Subscriber("ft/healthy", Bool, lambda m: keep("ft", m.data), queue_size=2)
+        rospy.Subscriber("base/healthy", Bool, lambda m: keep("base", m.data), queue_size=2)
+        rospy.Subscriber("intent/abduction", Abduction, lambda m: keep("abduction", m), queue_size=5)
+        rospy.Subscriber("safety/state", SafetyState, lambda m: keep("safety", m), queue_size=5)
+        rospy.Subscriber("controller/state", ControllerState, lambda m: keep("controller", m.controller), queue_size=5)
+        rospy.Subscriber("base/odom", Odometry, lambda m: keep("odom", (m.twist.twist.linear.x, m.twist.twist.angular.z)),
+                         queue_size=5)
+        self.events = rospy.Publisher("session/event", String, queue_size=5, latch=True)
+
+    def get(self, key, max_age=1.0):
+        """The newest value of `key`, or None when there is none from the last max_age seconds (wall clock)."""
+        with self.lock:
+            got = self.state.get(key)
+        return got[1] if got and time.monotonic() - got[0] <= max_age else None
+
+    def status(self):
+        def flag(v):
+            return "?" if v is None else ("ok" if v else "FAIL")
+        a = self.get("abduction")
+        cam = "?" if a is None else ("ok" if a.valid else "no arm")
+        ang = "%.1f deg" % a.angle_deg if a is not None and a.valid else "-"
+        s = self.get("safety")
+        return "F/T %s | camera %s | base %s | safety %s | abduction %s | controller %s" % (
+            flag(self.get("ft")), cam, flag(self.get("base")), s.rule if s is not None else "?", ang,
+            self.get("controller") or "?")
+
+    def publish(self, event):
+        from std_msgs.msg import String
+        self.events.publish(String(data=json.dumps(event, sort_keys=True)))
+
+    def wait_idle(self, timeout=300.0, still_for=1.0):
+        """Until the walker has moved and then stood still for still_for seconds (wall clock)."""
+        t0, moved, still_since = time.monotonic(), False, None
+        while time.monotonic() - t0 < timeout:
+            o = self.get("odom", 0.5)
+            if o is not None:
+                if abs(o[0]) > 0.05:
+                    moved, still_since = True, None
+                elif moved and abs(o[0]) < 0.01 and abs(o[1]) < 0.02:
+                    still_since = still_since or time.monotonic()
+                    if time.monotonic() - still_since >= still_for:
+                        return True
+            time.sleep(0.05)
+        return False
+
+    def wait_controller(self, name, timeout=10.0):
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < timeout:
+            if self.get("controller", 0.5) == name:
+                return True
+            time.sleep(0.05)
+        return False
+
+
+class Recorder:
+    """rosbag record of one trial, stopped by its PID; the bag is closed and synced to disk before it counts."""
+
+    def __init__(self, path, topics):
+        import rosgraph
+        self.path = path
+        self.log = open(path + ".log", "w")
+        self.p = subprocess.Popen(["rosbag", "record", "-O", path, "__name:=session_recorder"] + topics,
+                                  stdout=self.log, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent)
+        master = rosgraph.Master("/session")
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < 20.0:
+            subs = dict(master.getSystemState()[1])
+            if all("/session_recorder" in subs.get(t, []) for t in topics):
+                return
+            if self.p.poll() is not None:
+                break
+            time.sleep(0.1)
+        self.stop()
+        raise RecordingFailed("rosbag record did not start (see %s.log)" % path)
+
+    def alive(self):
+        return self.p.poll() is None
+
+    def stop(self):
+        if self.p.poll() is None:
+            self.p.send_signal(signal.SIGINT)
+            try:
+                self.p.wait(20)
+            except subprocess.TimeoutExpired:
+                self.p.kill()
+                self.p.wait()
+        self.log.close()
+        t0 = time.monotonic()  # the recorder renames NAME.bag.active once it has closed the bag
+        while os.path.exists(self.path + ".active") and time.monotonic() - t0 < 10.0:
+            time.sleep(0.1)
+        if os.path.isfile(self.path):
+            with open(self.path, "rb") as f:
+                os.fsync(f.fileno())
+            fsync_dir(os.path.dirname(self.path))
+            return True
+        return False
+
+
+# ------------------------------------------------------------------ the session
+
+class Session:
+    def __init__(self, manifest, keys_factory, args):
+        self.m, self.args = manifest, args
+        self.folder = manifest.folder
+        self.side = manifest.data["side"]
+        import rospy
+        rospy.init_node("session", anonymous=True, disable_signals=True)
+        self.graph = Graph(self.side)
+        self.keys = keys_factory(self.graph)
+        self.recorder = None
+        self.attempt = None
+
+    def say(self, text):
+        print(text, flush=True)
+
+    # -------------------------------------------------------------- checks
+    def check_graph(self):
+        side = self.graph.rospy.get_param("profile/side", None)
+        if side != self.side:
+            raise RuntimeError("the running graph's working arm (profile/side) is %r, this session's is %r: start "
+                               "walker.launch with the participant's profile or side:=%s" % (side, self.side, self.side))
+
+    def preflight(self):
+        """`preflight` against the running graph; (passed, its output)."""
+        argv = ["rosrun", "fuzzy_walker", "preflight"] + shlex.split(self.m.data["options"].get("preflight", ""))
+        p = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        return p.returncode == 0, p.stdout
+
+    def set_controller(self, experiment):
+        if experiment == 1:  # the paper's conventional controller: the admittance law on the sensor's torque
+            controls.reconfigure({"controller": "admittance", "torque_source": "sensor", "adapt_middle": False})
+            name = "admittance"
+        else:
+            prof = self.m.data["calibration"]["profile"]
+            controls.reconfigure(controls.fuzzy_params(prof))
+            name = "fuzzy"
+        if not self.graph.wait_controller(name):
+            raise RuntimeError("the controller in force is %r, not %s, after the switch"
+                               % (self.graph.get("controller"), name))
+        self.say("session: controller in force: %s" % name)
+
+    # -------------------------------------------------------------- trials
+    def run(self):
+        self.check_graph()
+        current = None
+        while True:
+            item = self.m.next_item()
+            exp = item["experiment"] if item else 3
+            if exp >= 2:  # each block's rating once it is over (also after a resume)
+                self.likert("CC")
+            if exp == 2 and self.m.data["calibration"] is None and not self.calibrate():
+                return EXIT_REFUSED
+            if item is None:
+                break
+            if exp != current:
+                self.set_controller(exp)
+                current = exp
+            self.trial(item)
+        if self.m.kept(2):
+            self.likert("PC")
+        self.m.data["phase"] = "done"
+        self.m.save()
+        text = write_report(self.folder)
+        self.say(text)
+        self.say("session: done; report %s" % os.path.join(self.folder, "report.md"))
+        return EXIT_OK
+
+    def trial(self, item):
+        attempts = self.m.attempts_of(item["id"])
+        n_exp = sum(1 for i in self.m.data["plan"] if i["experiment"] == item["experiment"])
+        pos = [i["id"] for i in self.m.data["plan"] if i["experiment"] == item["experiment"]].index(item["id"]) + 1
+        self.say("\nNext: %s (%s), repetition %d of %d, %s  [Experiment %d, trial %d of %d%s]" % (
+            item["task"], TASK_NAMES[item["task"]], item["repetition"], self.m.data["repetitions"],
+            CONTROLLERS[item["controller"]], item["experiment"], pos, n_exp,
+            ", attempt %d" % (len(attempts) + 1) if attempts else ""))
+        scripted = isinstance(self.keys, ScriptKeys)
+        while True:
+            key = self.keys.choose("[s] start the trial   [q] quit (resume later)", "sq")
+            if key == "q":
+                raise Quit("the experimenter quit")
+            need = self.m.data["options"]["min_free_mb"]
+            if free_mb(self.folder) < need:
+                raise RecordingFailed("%.0f MB free in %s, below --min-free-mb %d: free some space, then --resume"
+                                      % (free_mb(self.folder), self.folder, need))
+            # a scripted experimenter has no eyes: it asks again a few times, as a person would after a look
+            for attempt in range(5 if scripted else 1):
+                ok, out = self.preflight()
+                if ok:
+                    break
+                self.say(out.rstrip() + "\nsession: the trial cannot start while preflight fails")
+                time.sleep(2.0 if scripted else 0.0)
+            if ok:
+                break
+        self.record(item, len(attempts) + 1)
+
+    def record(self, item, number):
+        name = "%s_a%d.bag" % (item["id"], number)
+        path = os.path.join(self.folder, "bags", name)
+        topics = TOPICS + (SKELETON_TOPICS if self.m.data["options"].get("record_skeleton") else [])
+        self.recorder = Recorder(path, topics)
+        a = dict(item, attempt=number, bag=os.path.join("bags", name), status="recording", notes="", reason="",
+                 start=self.graph.rospy.Time.now().to_sec(), end=None,
+                 profile=(self.m.data["calibration"] or {}).get("file") if item["experiment"] == 2 else None)
+        self.attempt = a
+        self.m.data["attempts"].append(a)
+        self.m.save()
+        meta = {"event": "start", "session": os.path.basename(self.folder), "participant": self.m.data["participant"],
+                "side": self.side,
+                "experiment": item["experiment"], "controller": item["controller"], "task": item["task"],
+                "repetition": item["repetition"], "attempt": number, "profile": a["profile"], "stamp": a["start"]}
+        self.graph.publish(meta)
+        self.say("RECORDING %s -> %s" % (item["id"], a["bag"]))
+        key = self.watch("[e] end the trial   [a] abort it (discarded)", "ea")
+        a["end"] = self.graph.rospy.Time.now().to_sec()
+        notes = self.keys.text("notes (no names; - for none):")
+        self.graph.publish(dict(meta, event="end", stamp=a["end"], notes=notes))
+        time.sleep(0.3)  # the end mark reaches the recorder
+        closed = self.recorder.stop()
+        self.recorder = None
+        a["notes"] = notes
+        if not closed:
+            a["status"], a["reason"] = "failed", "rosbag record left no bag"
+            self.m.save()
+            raise RecordingFailed("the recorder left no bag for %s (see %s.log)" % (item["id"], path))
+        if key == "a":
+            a["status"], a["reason"] = "aborted", self.keys.text("why was it aborted?") or "aborted"
+            self.say("aborted: the trial comes again")
+        else:
+            key = self.keys.choose("[k] keep   [r] redo (this attempt set aside)   [d] discard the trial", "krd",
+                                   live=False)
+            if key == "k":
+                a["status"] = "done"
+            elif key == "r":
+                a["status"], a["reason"] = "redo", self.keys.text("why redo it?") or "redo"
+            else:
+                a["status"], a["reason"] = "discarded", self.keys.text("why discard it?") or "discarded"
+        self.m.save()
+        self.attempt = None
+        self.say("%s: %s%s" % (item["id"], a["status"], " (%s)" % a["reason"] if a["reason"] else ""))
+
+    def watch(self, prompt, options):
+        """The experimenter's key while recording; the disk and the recorder watched meanwhile."""
+        stop = threading.Event()
+        problem = []
+
+        def guard():
+            need = self.m.data["options"]["min_free_mb"]
+            while not stop.wait(0.25):
+                if not self.recorder.alive():
+                    problem.append("rosbag record exited during the trial (%.0f MB free; it stops below 1 GiB; "
+                                   "see %s.log)" % (free_mb(self.folder), self.recorder.path))
+                elif free_mb(self.folder) < need:
+                    problem.append("%.1f MB left on the disk, below --min-free-mb %d" % (free_mb(self.folder), need))
+                if problem:
+                    os.kill(os.getpid(), signal.SIGUSR1)
+                    return
+        def raise_problem(*_):
+            raise RecordingFailed(problem[0])
+        signal.signal(signal.SIGUSR1, raise_problem)
+        th = threading.Thread(target=guard, daemon=True)
+        th.start()
+        try:
+            return self.keys.choose(prompt, options)
+        finally:
+            stop.set()
+            th.join()
+            signal.signal(signal.SIGUSR1, signal.SIG_DFL)
+
+    def abandon(self, status, reason):
+        """The trial under way ends here (interrupt, failure): its bag closed, the attempt marked, the manifest
+        written if the disk still lets it."""
+        if self.recorder is not None:
+            self.recorder.stop()
+            self.recorder = None
+        if self.attempt is not None:
+            self.attempt["status"], self.attempt["reason"] = status, reason
+            self.attempt["end"] = self.graph.rospy.Time.now().to_sec()
+            self.attempt = None
+            try:
+                self.m.save()
+            except RecordingFailed as e:
+                self.say("session: %s (the manifest keeps its previous version; --resume marks the trial)" % e)
+
+    # -------------------------------------------------------------- between the experiments
+    def likert(self, ctrl):
+        if ctrl in self.m.data["likert"]:
+            return
+        while True:
+            v = self.keys.text("Comfort with the %s, the participant's rating 1 (very uncomfortable) - 5 (very "
+                               "comfortable):" % CONTROLLERS[ctrl])
+            if v in ("1", "2", "3", "4", "5"):
+                break
+            self.say("a whole number 1-5, please")
+        self.m.data["likert"][ctrl] = int(v)
+        self.m.save()
+
+    def calibrate(self):
+        """Experiment 1 analysed as `calibrate` does; the profile written or the reason it is refused (False); after
+        confirmation, Experiment 2 runs with it (set_controller loads it)."""
+        opts = self.m.data["options"]
+        bags = [os.path.join(self.folder, a["bag"]) for a in self.m.kept(1)]
+        self.say("\n== Experiment 1 complete: %d trial(s) kept; the analysis (%s widths, %s torque)" % (
+            len(bags), opts["width_rule"], opts["torque_source"]))
+        try:
+            if not bags:
+                raise analysis.AnalysisError("no Experiment-1 trial was kept")
+            result = analysis.analyse(analysis.read_sessions(bags), side=self.side)
+            self.say(report.format_table1({self.m.data["participant"]: result}))
+            self.say(report.format_table2({self.m.data["participant"]: result}))
+            self.say(report.format_terms({self.m.data["participant"]: result}))
+            prof = analysis.profile_from(result, opts["width_rule"], opts["torque_source"])
+        except analysis.AnalysisError as e:
+            self.m.data["phase"] = "refused"
+            self.m.data["refusal"] = str(e)
+            self.m.save()
+            self.say("session: the calibration is refused, so there is no Experiment 2: %s" % e)
+            return False
+        path = os.path.join(self.folder, "profile.yaml")
+        write_atomic(path, analysis.profile_yaml(prof, "session %s, Experiment 1 (%d trials)" % (
+            self.m.data["participant"], len(bags)), opts["width_rule"]))
+        self.say("session: profile written: %s" % path)
+        key = self.keys.choose("[y] load this profile into the running controller and start Experiment 2   "
+                               "[q] stop here (resume later)", "yq", live=False)
+        if key == "q":
+            self.m.data["phase"] = "calibrated"
+            self.m.save()
+            raise Quit("stopped after the calibration")
+        self.m.data["calibration"] = {"file": "profile.yaml", "profile": prof, "width_rule": opts["width_rule"],
+                                      "torque_source": opts["torque_source"]}
+        self.m.data["phase"] = "experiment2"
+        self.m.save()
+        return True
+
+
+# ------------------------------------------------------------------ the report
+
+def read_trial(path):
+    import rosbag
+    want = {"/ft/handle": [], "/base/odom": [], "/cmd/safe": [], "/safety/state": []}
+    with rosbag.Bag(path) as bag:
+        for topic, msg, t in bag.read_messages(topics=list(want)):
+            stamp = msg.header.stamp.to_sec() if topic in ("/ft/handle", "/base/odom") else t.to_sec()
+            want[topic].append((stamp, msg))
+    return want
+
+
+def write_report(folder):
+    """report.md (and its figures) from the session folder alone: the manifest, the bags and the profile."""
+    m = Manifest.load(folder)
+    d = m.data
+    pid, side = d["participant"], d["side"]
+    lines = ["# Session %s" % pid, "",
+             "Participant %s, working arm %s, tasks %s, %d repetition(s), started %s; phase: %s." % (
+                 pid, side, ",".join(d["tasks"]), d["repetitions"], d["created"], d["phase"]), ""]
+    exp1 = m.kept(1)
+    result = None
+    try:
+        result = analysis.analyse(analysis.read_sessions([os.path.join(folder, a["bag"]) for a in exp1]), side=side)
+    except analysis.AnalysisError as e:
+        lines += ["Experiment 1 cannot be analysed: %s" % e, ""]
+    if result is not None:
+        lines += ["## Experiment 1 (conventional controller)", "", report.format_table1({pid: result}),
+                  report.format_table2({pid: result}), report.format_terms({pid: result})]
+    cal = d.get("calibration")
+    if cal:
+        lines += ["Profile in Experiment 2: `%s` (%s widths, %s torque)." % (cal["file"], cal["width_rule"],
+                                                                           cal["torque_source"]), ""]
+    elif d.get("refusal"):
+        lines += ["The calibration was refused, so there was no Experiment 2: %s" % d["refusal"], ""]
+    trials, safety, torque_src = {}, {}, None
+    for a in m.kept():
+        rec = read_trial(os.path.join(folder, a["bag"]))
+        grip_ok = any(math.isfinite(msg.grip_torque) for _, msg in rec["/ft/handle"])
+        src = "grip" if grip_ok else "sensor"
+        torque_src = src if torque_src in (None, src) else "mixed"
+        tr = report.trial_from_recording(rec["/ft/handle"], rec["/base/odom"], rec["/cmd/safe"], a["task"],
+                                         a["controller"], pid, src)
+        if tr is not None:
+            trials.setdefault(a["controller"], {})[(a["task"], a["repetition"])] = tr
+        safety.setdefault(a["controller"], []).extend(rec["/safety/state"])
+    ctrls = [c for c in ("CC", "PC") if c in trials]
+    t3 = {pid: {}}
+    motion, first = {}, {}
+    for c in ("CC", "PC"):
+        for dd in "LSR":
+            t3[pid][(dd, c)] = report.table3_entry(trials.get(c, {}), dd)
+        for task, mm in report.motion_metrics(trials.get(c, {})).items():
+            motion.setdefault((pid, task), {})[c] = mm
+        for (task, rep), tr in sorted(trials.get(c, {}).items(), reverse=True):  # the first kept repetition
+            first.setdefault(task, {}).setdefault(pid, {})[c] = tr
+    lines += ["## Experiment 2 (the fuzzy controller) against Experiment 1", "",
+              "Wrist torque: %s." % {"grip": "the grip torque ft/handle grip_torque, the working hand's own torque "
+                                             "about its grip (the sensor's minus the push's lever arm)",
+                                     "sensor": "the sensor's z torque ft/handle yaw_torque (no grip torque recorded)",
+                                     "mixed": "the grip torque where recorded, otherwise the sensor's z torque",
+                                     None: "none recorded"}[torque_src], "",
+              report.format_table3(t3, ["CC", "PC"], side),
+              report.format_motion(motion, ["CC", "PC"]),
+              report.format_safety({(pid, c): report.safety_fractions(sorted(safety[c], key=lambda x: x[0]))
+                                    for c in ctrls})]
+    lines += ["**Comfort** (the participant's Likert rating, 1 very uncomfortable - 5 very comfortable).", "",
+              "| Controller | rating |", "|---|---|"]
+    lines += ["| %s | %s |" % (CONTROLLERS[c], d["likert"].get(c, "not asked")) for c in ("CC", "PC")]
+    lines += ["", "## Trials", "", "| trial | attempt | controller | status | duration [s] | notes / reason |",
+              "|---|---|---|---|---|---|"]
+    for a in d["attempts"]:
+        dur = "%.1f" % (a["end"] - a["start"]) if a.get("end") else "-"
+        lines.append("| %s | %d | %s | %s | %s | %s |" % (a["id"], a["attempt"], a["controller"], a["status"], dur,
+                                                          "; ".join(x for x in (a.get("notes"), a.get("reason")) if x)
+                                                          or "-"))
+    figures = []
+    for task in d["tasks"]:
+        if task in first:
+            for what in ("heading", "torque", "path"):
+                figures.append(report.plot_task(folder, task, first[task], what, "session %s" % pid, "participant"))
+    lines += ["", "## Figures", "", "Path from the base's odometry against the paper's course laid out from the "
+              "start pose (only as good as the odometry and the course on the floor).", ""]
+    lines += ["![%s](%s)" % (f, f) for f in figures]
+    text = "\n".join(lines) + "\n"
+    write_atomic(os.path.join(folder, "report.md"), text)
+    summary = {"participant": pid, "trials": [(a["id"], a["attempt"]) for a in m.kept()],
+               "table3": {"%s-%s" % k: v for k, v in t3[pid].items()},
+               "motion": {"%s-%s" % k: v for k, v in motion.items()}, "likert": d["likert"],
+               "torque": torque_src, "phase": d["phase"]}
+    write_atomic(os.path.join(folder, "summary.json"), json.dumps(summary, indent=1, default=float))
+    return text
+
+
+# ------------------------------------------------------------------ entry point
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="session", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--participant", help="participant id (letters, digits, - and _; never a name)")
+    ap.add_argument("--side", choices=("right", "left"), help="the working arm")
+    ap.add_argument("--tasks", default="S,SL,SR", help="comma-separated: S, SL, SR (default all three)")
+    ap.add_argument("--reps", type=int, default=5, help="repetitions per task (default 5, the paper's)")
+    ap.add_argument("--out-root", default=os.path.join(os.getcwd(), "fuzzy_walker_sessions"))
+    ap.add_argument("--resume", metavar="DIR", help="continue the session in DIR")
+    ap.add_argument("--report", metavar="DIR", help="write DIR's report again from its folder and exit")
+    ap.add_argument("--script", help="the experimenter's keys from this file (tests, demonstrations)")
+    ap.add_argument("--width-rule", choices=analysis.WIDTH_RULES, default="spread",
+                    help="the calibration's term widths (default spread; paper: a third of the gap)")
+    ap.add_argument("--torque-source", choices=analysis.TORQUE_SOURCES, default="grip",
+                    help="the torque the fuzzy terms are on (default grip; sensor: the paper's)")
+    ap.add_argument("--record-skeleton", action="store_true", help="also record body/skeleton (off: privacy)")
+    ap.add_argument("--min-free-mb", type=int, default=DEFAULT_MIN_FREE_MB,
+                    help="no trial starts, and a running one stops, below this much free disk [MB] (default %d, "
+                         "least %d: rosbag record stops by itself below 1 GiB)" % (DEFAULT_MIN_FREE_MB, ROSBAG_FLOOR_MB))
+    ap.add_argument("--preflight", default="", help="arguments for preflight, e.g. '--ft-rate 1000 --duration 2'")
+    a = ap.parse_args(argv)
+    if a.report:
+        print(write_report(os.path.abspath(a.report)))
+        return EXIT_OK
+    if a.resume:
+        folder = os.path.abspath(a.resume)
+        try:
+            manifest = Manifest.load(folder)
+        except (OSError, ValueError) as e:
+            ap.error("cannot resume %s: %s" % (a.resume, e))
+        if manifest.data["phase"] in ("done", "refused"):
+            print("session: %s is %s; nothing to resume (--report writes its report again)" % (
+                folder, manifest.data["phase"]))
+            return EXIT_OK if manifest.data["phase"] == "done" else EXIT_REFUSED
+        n = manifest.mark_interrupted()
+        if n:
+            print("session: %d interrupted trial(s) marked; they come again" % n)
+    else:
+        if not a.participant or not PARTICIPANT.match(a.participant):
+            ap.error("--participant is an id of letters, digits, - and _ (at most 32), never a name")
+        if not a.side:
+            ap.error("--side is required")
+        tasks = [t.strip().upper() for t in a.tasks.split(",") if t.strip()]
+        if not tasks or any(t not in TASK_NAMES for t in tasks) or len(set(tasks)) < len(tasks):
+            ap.error("--tasks are distinct ones of S, SL, SR")
+        if not 1 <= a.reps <= 20:
+            ap.error("--reps is 1-20")
+        if a.min_free_mb < ROSBAG_FLOOR_MB:
+            ap.error("--min-free-mb is at least %d: below 1 GiB free, ROS 1's rosbag record stops by itself"
+                     % ROSBAG_FLOOR_MB)
+        options = {"width_rule": a.width_rule, "torque_source": a.torque_source, "record_skeleton": a.record_skeleton,
+                   "min_free_mb": a.min_free_mb, "preflight": a.preflight}
+        folder = new_folder(os.path.abspath(a.out_root), a.participant)
+        manifest = Manifest.create(folder, a.participant, a.side, tasks, a.reps, options)
+    print("session: %s" % folder, flush=True)
+    import rosgraph
+    if not rosgraph.is_master_online():
+        print("session: no ROS master at %s: start the walker (roslaunch fuzzy_walker walker.launch)"
+              % rosgraph.get_master_uri())
+        return EXIT_GRAPH
+
+    def keys(graph):
+        return ScriptKeys(a.script, graph.status, graph.wait_idle) if a.script else TerminalKeys(graph.status)
+
+    def interrupted(signum, _frame):
+        raise KeyboardInterrupt("signal %d" % signum)
+    signal.signal(signal.SIGTERM, interrupted)
+    s = Session(manifest, keys, a)
+    try:
+        return s.run()
+    except Quit as e:
+        print("session: %s; continue with: rosrun fuzzy_walker session --resume %s" % (e, folder))
+        return EXIT_OK
+    except KeyboardInterrupt:
+        s.abandon("interrupted", "the session was interrupted during this trial")
+        print("\nsession: interrupted; continue with --resume %s" % folder)
+        return EXIT_INTERRUPTED
+    except RecordingFailed as e:
+        s.abandon("failed", str(e))
+        print("session: stopped: %s. Everything recorded before is intact; --resume %s continues" % (e, folder))
+        return EXIT_RECORDING
+    except RuntimeError as e:
+        s.abandon("failed", str(e))
+        print("session: stopped: %s" % e)
+        return EXIT_GRAPH
+
+
+if __name__ == "__main__":
+    sys.exit(main())
