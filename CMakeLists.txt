@@ -77,6 +77,7 @@ add_library(${PROJECT_NAME}_core
   src/core/step_scheduler.cpp
   src/core/contact.cpp
   src/core/handle.cpp
+  src/core/handle_average.cpp
 )
 fw_warnings(${PROJECT_NAME}_core)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -fopenmp-simd)

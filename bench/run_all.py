@@ -35,7 +35,7 @@ def main():
         return 1
     s = json.load(open(out_json))
     os.unlink(out_json)
-    one, sep = s["one_manager"], s["standalone"]
+    one, sep, dec = s["one_manager"], s["standalone"], s["one_manager_handle100"]
 
     def lat(name, key):
         a, b = one[key], sep[key]
@@ -81,6 +81,20 @@ def main():
     print("| 5. command age at each 0x111 frame [µs] p50 / p99 / max | %.0f / %.0f / %.0f | %.0f / %.0f / %.0f | | ≤ 21,000 µs (1 ms beyond the 20 ms period) | %s |" % (
         age["p50"], age["p99"], age["max"], sep["command_age_us"]["p50"], sep["command_age_us"]["p99"],
         sep["command_age_us"]["max"], ok(age["p99"] <= 21000)))
+    print()
+    # the old and the new F/T path on the same input, in this run: ft/handle for every sample vs at 100 Hz
+    r = run([os.environ["FW_BENCH_CORE_TEST"], "--gtest_filter=HandleAverager.TracksATwoHertzTwist*"])
+    twist = re.search(r"every sample ([0-9.]+), 100 Hz mean ([0-9.]+), 50 Hz mean ([0-9.]+)", r.stdout)
+    print("| F/T path, one manager | ft/handle every sample (1 kHz) | ft/handle at 100 Hz, mean of the samples between |")
+    print("|---|---|---|")
+    print("| CPU of the stack [%% of one core] | %.1f | %.1f |" % (one["cpu_percent"], dec["cpu_percent"]))
+    for name, key in (("RDT packet -> command at ranger_base [µs] p50 / p99", "path_a_us"),
+                      ("command age at each 0x111 frame [µs] p50 / p99", "command_age_us")):
+        print("| %s | %.0f / %.0f | %.0f / %.0f |" % (name, one[key]["p50"], one[key]["p99"], dec[key]["p50"],
+                                                     dec[key]["p99"]))
+    if twist:
+        print("| 2 Hz wrist twist (1 N m) on an 83 Hz, 0.3 N m vibration and 0.1 N m noise, rms error of what the "
+              "50 Hz step sees [N m] (core::HandleAverager) | %s | %s |" % (twist.group(1), twist.group(2)))
     print()
     print("F/T: " + "; ".join(ft_lines))
     print("frames: %d in one manager (%.1f Hz), %d standalone; stack processes: %d and %d" % (

@@ -6,7 +6,8 @@ ROS master with the simulated Axia80 streaming real-time RDT at 1 kHz (one recor
 FtDriver nodelet, a 30 Hz BODY_18 skeleton from this script, and the RangerBase nodelet writing 0x111 at
 50 Hz. It runs twice, in one run of this script: all nodelets in one manager, then every nodelet in a process
 of its own (`nodelet standalone`; ranger_base and the simulated base stay together, the in-process wire
-needs one process).
+needs one process), then one manager again with ft/handle decimated to 100 Hz (FtInput ~handle_rate, the mean of
+the samples in between) instead of every sample: the old and the new F/T path on the same input.
 
 RangerBase publishes base/command_timing (~publish_timing) for every 0x111 frame. A command's stamp is the
 stamp of the newest F/T sample behind it: the driver's RDT sample time, i.e. the moment the packet left the
@@ -47,6 +48,7 @@ LAUNCH = """<launch>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
   <param name="ranger_base/publish_timing" value="true"/>
+  <param name="ft_input/handle_rate" value="{handle_rate}"/>
 </launch>"""
 
 
@@ -107,13 +109,17 @@ def graph_pids(launch_pid):
     return out
 
 
-def run_config(standalone, seconds, log):
+# name -> (every nodelet in its own process, FtInput ~handle_rate [Hz], 0: every sample)
+CONFIGS = {"one_manager": (False, 0.0), "standalone": (True, 0.0), "one_manager_handle100": (False, 100.0)}
+
+
+def run_config(standalone, seconds, log, handle_rate=0.0):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
     with tempfile.NamedTemporaryFile("w", suffix=".launch", delete=False) as f:
         f.write(LAUNCH.format(rdt=free_port(socket.SOCK_DGRAM), http=free_port(),
-                              standalone="true" if standalone else "false"))
+                              standalone="true" if standalone else "false", handle_rate=handle_rate))
         launch_file = f.name
     proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
                             stderr=subprocess.STDOUT, start_new_session=True)
@@ -195,7 +201,7 @@ def main():
     args = ap.parse_args()
     res = {}
     with open(args.log, "a") as log:
-        for name, standalone in (("one_manager", False), ("standalone", True)):
+        for name in CONFIGS:
             print("stack_bench: %s, %.0f s ..." % (name, args.seconds), flush=True)
             res[name] = run_child(name, args.seconds, log)
     if args.json:
@@ -217,6 +223,6 @@ if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[1] == "--child":
         name = sys.argv[2]
         secs = float(sys.argv[4])
-        print(json.dumps(run_config(name == "standalone", secs, sys.stderr)))
+        print(json.dumps(run_config(CONFIGS[name][0], secs, sys.stderr, CONFIGS[name][1])))
     else:
         main()

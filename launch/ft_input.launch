@@ -7,11 +7,13 @@
   <arg name="force_sign" default="1.0" doc="+1 or -1"/>
   <arg name="torque_axis" default="z" doc="walker-frame axis of the steering torque: x, y or z"/>
   <arg name="torque_sign" default="1.0" doc="+1 or -1 (positive must mean counter-clockwise)"/>
+  <arg name="handle_rate" default="0" doc="[Hz] ft/handle rate: 0 every sample, or 30-2000 as the mean of the samples in between"/>
   <node pkg="nodelet" type="nodelet" name="ft_input" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FtInput' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="base_frame" value="$(arg base_frame)"/>
     <param name="force_axis" value="$(arg force_axis)"/>
     <param name="force_sign" value="$(arg force_sign)"/>
     <param name="torque_axis" value="$(arg torque_axis)"/>
     <param name="torque_sign" value="$(arg torque_sign)"/>
+    <param name="handle_rate" value="$(arg handle_rate)"/>
   </node>
 </launch>

@@ -29,6 +29,7 @@
   <arg name="ft_port" default="49152" doc="its RDT UDP port"/>
   <arg name="ft_calibration_url" default="http://$(arg ft_address)/netftcalapi.xml"/>
   <arg name="ft_mode" default="realtime" doc="RDT streaming: realtime (0x0002) or buffered (0x0003)"/>
+  <arg name="ft_handle_rate" default="0" doc="[Hz] ft/handle rate: 0 every F/T sample (default), or 30-2000 as the mean of the samples in between (FtInput ~handle_rate)"/>
   <arg name="base_interface" default="socketcan" doc="socketcan (the real base on can_device) or inproc (simulator, hardware-in-the-loop test)"/>
   <arg name="can_device" default="can0" doc="SocketCAN interface of the Ranger Mini V3"/>
   <arg name="rviz" default="false"/>
@@ -70,6 +71,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
+    <arg name="handle_rate" value="$(arg ft_handle_rate)"/>
   </include>
 
   <!-- camera -->

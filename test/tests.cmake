@@ -30,6 +30,7 @@ catkin_add_gtest(${PROJECT_NAME}_core_test
   test/unit/can_bus_test.cpp
   test/unit/realtime_test.cpp
   test/unit/handle_test.cpp
+  test/unit/handle_average_test.cpp
   test/unit/middle_adaptation_test.cpp)
 target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core ${PROJECT_NAME}_io)
 fw_warnings(${PROJECT_NAME}_core_test)

@@ -1,6 +1,8 @@
 // F/T input: the handle quantities from the raw wrench, one sample at a time (core::HandleModel): the tare, the
 // walker frame, the push, the vertical load, the sensor's yaw torque, the working hand's grip torque and the
-// contact state.
+// contact state. ft/handle goes out for every sample, or at ~handle_rate as the mean of the samples in between
+// (core::HandleAverager: anti-aliased, and a fraction of the messages for its four subscribers); ft/wrench only
+// while someone subscribes.
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nodelet/nodelet.h>
@@ -18,6 +20,7 @@
 #include "fuzzy_walker/HandleConfig.h"
 #include "fuzzy_walker/HandleInput.h"
 #include "fuzzy_walker/core/handle.h"
+#include "fuzzy_walker/core/handle_average.h"
 #include "fuzzy_walker/core/reconfigure_guard.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 #include "fuzzy_walker/ros/working_side.h"
@@ -36,6 +39,14 @@ class FtInputNodelet : public nodelet::Nodelet {
     pnh.param<std::string>("torque_axis", torque_axis, "z");
     pnh.param("force_sign", geometry_.force_sign, 1.0);
     pnh.param("torque_sign", geometry_.torque_sign, 1.0);
+    pnh.param("handle_rate", handle_rate_, 0.0);
+    // the supervisor's and the controllers' freshness limits are 0.1 s: three output periods must fit in them
+    if (!std::isfinite(handle_rate_) || (handle_rate_ != 0.0 && (handle_rate_ < 30.0 || handle_rate_ > 2000.0)) ||
+        !gate_.configure(handle_rate_)) {
+      NODELET_FATAL("ft_input: handle_rate must be 0 (every sample) or 30-2000 Hz (got %g); not starting (no handle "
+                    "input, so the controllers command zero)", handle_rate_);
+      return;
+    }
     geometry_.force_axis = axisIndex(force_axis);
     geometry_.torque_axis = axisIndex(torque_axis);
     if (!model_.configure(geometry_, &why) || tare_samples_ < 1) {
@@ -125,16 +136,22 @@ class FtInputNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(1.0, "ft_input: dropped %lu wrench samples with NaN/Inf", rejected_);
       return;
     }
-    geometry_msgs::WrenchStamped::Ptr out(new geometry_msgs::WrenchStamped);
-    out->header = msg->header;
-    out->wrench.force.x = tared[0];
-    out->wrench.force.y = tared[1];
-    out->wrench.force.z = tared[2];
-    out->wrench.torque.x = tared[3];
-    out->wrench.torque.y = tared[4];
-    out->wrench.torque.z = tared[5];
-    wrench_pub_.publish(geometry_msgs::WrenchStamped::ConstPtr(out));
+    if (wrench_pub_.getNumSubscribers() > 0) {  // lazy: nobody reads it on the control path
+      geometry_msgs::WrenchStamped::Ptr out(new geometry_msgs::WrenchStamped);
+      out->header = msg->header;
+      out->wrench.force.x = tared[0];
+      out->wrench.force.y = tared[1];
+      out->wrench.force.z = tared[2];
+      out->wrench.torque.x = tared[3];
+      out->wrench.torque.y = tared[4];
+      out->wrench.torque.z = tared[5];
+      wrench_pub_.publish(geometry_msgs::WrenchStamped::ConstPtr(out));
+    }
     if (!geometry) return;
+    // Decimated: the mean of the samples since the last output, stamped with the newest of them (so a command's
+    // stamp still says how old its newest data is); the window is judged on those stamps.
+    averager_.add(h);
+    if (!gate_.due(t) || !averager_.take(&h)) return;
     HandleInput::Ptr m(new HandleInput);
     m->header = msg->header;
     m->push_force = h.push;
@@ -161,6 +178,9 @@ class FtInputNodelet : public nodelet::Nodelet {
 
   std::string base_frame_, grip_frame_;
   int tare_samples_{50};
+  double handle_rate_{0.0};  // [Hz] ft/handle output rate, 0: every sample
+  core::HandleAverager averager_;
+  core::OutputGate gate_;
   core::Side side_{core::Side::Right};
   core::HandleGeometry geometry_;
   core::HandleModel model_;

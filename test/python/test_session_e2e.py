@@ -23,7 +23,9 @@ def script(path, lines):
 
 
 def protocol_script(tasks=3, cc_rating="4", pc_rating="5"):
-    return ONE_TRIAL * tasks + [cc_rating, "y"] + ONE_TRIAL * tasks + [pc_rating]
+    # the first trial is redone once (through the tool's own keys), with a reason
+    redo = ["s", "wait_idle", "e", "stumbled at the start", "r", "the participant stumbled"]
+    return redo + ONE_TRIAL * tasks + [cc_rating, "y"] + ONE_TRIAL * tasks + [pc_rating]
 
 
 # ------------------------------------------------------------------ without ROS
@@ -141,9 +143,9 @@ def walker(tmp_path_factory):
     w.stop()
 
 
-def start_session(walker, root, script_path, *args):
+def start_session(walker, root, script_path, *args, preflight=PREFLIGHT):
     argv = ["rosrun", "fuzzy_walker", "session", "--participant", "P07", "--side", "right", "--out-root", str(root),
-            "--min-free-mb", str(MIN_FREE_MB), "--preflight", PREFLIGHT, "--script", script_path] + list(args)
+            "--min-free-mb", str(MIN_FREE_MB), "--preflight", preflight, "--script", script_path] + list(args)
     return subprocess.Popen(argv, env=walker.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
@@ -185,12 +187,16 @@ def test_a_whole_session_records_calibrates_switches_and_reports(walker, full_se
     assert rc == 0, out[-5000:]
     m = json.load(open(os.path.join(d, "manifest.json")))
     assert m["phase"] == "done" and m["participant"] == "P07" and m["likert"] == {"CC": 4, "PC": 5}
-    assert [(a["id"], a["status"]) for a in m["attempts"]] == [(i["id"], "done") for i in m["plan"]]
+    redone = m["attempts"][0]
+    assert (redone["id"], redone["attempt"], redone["status"]) == ("e1-S-1", 1, "redo")
+    assert redone["reason"] == "the participant stumbled" and redone["notes"] == "stumbled at the start"
+    assert [(a["id"], a["status"]) for a in m["attempts"][1:]] == [(i["id"], "done") for i in m["plan"]]
+    assert m["attempts"][1]["attempt"] == 2
     for needle in ("Next: S (straight 5 m), repetition 1 of 1, conventional controller",
                    "Next: SR (straight 4 m then right turn), repetition 1 of 1, fuzzy controller",
                    "controller in force: fuzzy", "Table I.", "profile written"):
         assert needle in out, needle
-    for a in m["attempts"]:
+    for a in m["attempts"][1:]:
         counts, events, ctrl = bag_topics(os.path.join(d, a["bag"]))
         for t in ("/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/controller/state", "/safety/state"):
             assert counts.get(t, 0) > 0, (a["bag"], t)
@@ -214,7 +220,8 @@ def test_a_whole_session_records_calibrates_switches_and_reports(walker, full_se
         assert abs(cfg[k] - prof[k]) < 1e-6, k
     text = open(os.path.join(d, "report.md")).read()
     for needle in ("Table I.", "Table II.", "Table III.", "Wrist torque", "**Comfort**", "| fuzzy controller | 5 |",
-                   "grip torque ft/handle grip_torque", "## Trials"):
+                   "grip torque ft/handle grip_torque", "## Trials",
+                   "| e1-S-1 | 1 | CC | redo |"):
         assert needle in text, needle
     for task in ("S", "SL", "SR"):
         for what in ("heading", "torque", "path"):
@@ -315,6 +322,19 @@ DISK_MARGIN_MB = 4
 # [N m] of mean |wrist torque| between two runs of the same short session: measured here at most 0.07 (six
 # cells, one pair of runs); the margin is for a busy machine
 TABLE3_SPREAD = 0.25
+
+
+def test_no_trial_starts_while_preflight_fails(walker, tmp_path):
+    """preflight expecting 50 times the sensor's record rate fails: the start key does not start the trial."""
+    root = tmp_path / "sessions"
+    rc, out = finish(start_session(walker, root, script(tmp_path / "keys.txt", ["s", "q"]), "--tasks", "S", "--reps",
+                                   "1", preflight="--ft-rate 5000 --duration 0.5 --camera external"))
+    assert rc == 0, out[-3000:]  # the experimenter quit
+    assert "the trial cannot start while preflight fails" in out and "FAIL  F/T rate" in out
+    assert "RECORDING" not in out
+    d = folder_of(root)
+    assert json.load(open(os.path.join(d, "manifest.json")))["attempts"] == []
+    assert os.listdir(os.path.join(d, "bags")) == []
 
 
 def test_a_refused_calibration_stops_before_experiment_2_with_the_reason(walker, tmp_path):
