@@ -319,8 +319,8 @@ def test_an_interrupted_session_resumes_and_reports_the_same_trials(walker, full
 
 # a trial's bag is 2.3-3.4 MB here (ft/handle at the simulated sensor's 100 Hz, odometry, states)
 DISK_MARGIN_MB = 4
-# [N m] of mean |wrist torque| between two runs of the same short session: measured here at most 0.07 (six
-# cells, one pair of runs); the margin is for a busy machine
+# [N m] of mean |wrist torque| between two runs of the same short session: measured here at most 0.07 and 0.12
+# (six cells, two pairs of runs); the margin is for a busy machine
 TABLE3_SPREAD = 0.25
 
 
