@@ -726,6 +726,8 @@ def main(argv=None):
     if a.report:
         print(write_report(os.path.abspath(a.report)))
         return EXIT_OK
+    if not a.script and not sys.stdin.isatty():
+        ap.error("the experimenter's keys come from a terminal, or from a file with --script")
     if a.resume:
         folder = os.path.abspath(a.resume)
         try:

@@ -64,6 +64,15 @@ def test_participant_ids_only(tmp_path):
     assert e.value.code == 2 and not os.listdir(str(tmp_path))
 
 
+def test_without_a_terminal_the_keys_come_from_a_script(tmp_path, monkeypatch):
+    from fuzzy_walker import session
+    import io
+    monkeypatch.setattr("sys.stdin", io.StringIO(""))  # not a tty
+    with pytest.raises(SystemExit) as e:
+        session.main(["--participant", "P01", "--side", "right", "--out-root", str(tmp_path)])
+    assert e.value.code == 2 and not os.listdir(str(tmp_path))
+
+
 def mount_tmpfs(path, size):
     """A small file system of its own, so the disk can really fill up (needs root, as the set-up has)."""
     os.makedirs(path, exist_ok=True)
