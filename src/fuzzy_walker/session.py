@@ -723,11 +723,13 @@ def main(argv=None):
                          "least %d: rosbag record stops by itself below 1 GiB)" % (DEFAULT_MIN_FREE_MB, ROSBAG_FLOOR_MB))
     ap.add_argument("--preflight", default="", help="arguments for preflight, e.g. '--ft-rate 1000 --duration 2'")
     a = ap.parse_args(argv)
+
+    def no_terminal():
+        if not a.script and not sys.stdin.isatty():
+            ap.error("the experimenter's keys come from a terminal, or from a file with --script")
     if a.report:
         print(write_report(os.path.abspath(a.report)))
         return EXIT_OK
-    if not a.script and not sys.stdin.isatty():
-        ap.error("the experimenter's keys come from a terminal, or from a file with --script")
     if a.resume:
         folder = os.path.abspath(a.resume)
         try:
@@ -738,6 +740,7 @@ def main(argv=None):
             print("session: %s is %s; nothing to resume (--report writes its report again)" % (
                 folder, manifest.data["phase"]))
             return EXIT_OK if manifest.data["phase"] == "done" else EXIT_REFUSED
+        no_terminal()
         n = manifest.mark_interrupted()
         if n:
             print("session: %d interrupted trial(s) marked; they come again" % n)
@@ -756,6 +759,7 @@ def main(argv=None):
                      % ROSBAG_FLOOR_MB)
         options = {"width_rule": a.width_rule, "torque_source": a.torque_source, "record_skeleton": a.record_skeleton,
                    "min_free_mb": a.min_free_mb, "preflight": a.preflight}
+        no_terminal()
         folder = new_folder(os.path.abspath(a.out_root), a.participant)
         manifest = Manifest.create(folder, a.participant, a.side, tasks, a.reps, options)
     print("session: %s" % folder, flush=True)

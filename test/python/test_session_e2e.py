@@ -60,7 +60,7 @@ def test_redo_abort_and_interruption_bring_a_trial_back_discard_and_keep_settle_
 def test_participant_ids_only(tmp_path):
     from fuzzy_walker import session
     with pytest.raises(SystemExit) as e:
-        session.main(["--participant", "Jane Doe", "--side", "right", "--out-root", str(tmp_path)])
+        session.main(["--participant", "Jane Doe", "--side", "right", "--out-root", str(tmp_path), "--script", "k"])
     assert e.value.code == 2 and not os.listdir(str(tmp_path))
 
 
