@@ -83,10 +83,6 @@ def trials_from(sim_msgs, cmd_msgs=()):
 
 # ------------------------------------------------------------------ per-trial metrics from a real recording
 
-MOVING_SPEED = 0.05  # [m/s] the walker counts as moving above this (the analysis' moving_speed)
-TURN_RATE = 0.12  # [rad/s] a turn above this smoothed yaw rate (the analysis' turn_rate)
-
-
 def trial_from_recording(handle, odom, cmd, task, controller, user, torque="grip"):
     """One trial of a participant from what the walker measured: ft/handle, base/odom and cmd/safe as
     (time, message) lists. The same fields as trials_from gives from the simulation's truth, so the tables and
@@ -97,10 +93,18 @@ def trial_from_recording(handle, odom, cmd, task, controller, user, torque="grip
       against the paper's course for the task laid out from there (so only as good as the odometry and the
       course on the floor);
     - steady state is from 2 s after the walker starts moving until it stops or crosses the finish line."""
+    from . import analysis  # the same thresholds as the Experiment-1 analysis
+    moving_speed, turn_rate = analysis.DEFAULTS["moving_speed"], analysis.DEFAULTS["turn_rate"]
+    field = "grip_torque" if torque == "grip" else "yaw_torque"
+    # a non-finite sample is dropped, as the analysis drops it (read_bag): it says nothing about the trial
+    handle = [(t, m) for t, m in handle if math.isfinite(getattr(m, field))]
+    odom = [(t, m) for t, m in odom if all(math.isfinite(v) for v in (
+        m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.orientation.z, m.pose.pose.orientation.w,
+        m.twist.twist.linear.x, m.twist.twist.angular.z))]
+    cmd = [(t, m) for t, m in cmd if math.isfinite(m.twist.angular.z)]
     if not handle or not odom:
         return None
     ht = np.array([t for t, _ in handle])
-    field = "grip_torque" if torque == "grip" else "yaw_torque"
     hw = np.array([getattr(m, field) for _, m in handle])
     ot = np.array([t for t, _ in odom])
     ox = np.array([m.pose.pose.position.x for _, m in odom])
@@ -121,14 +125,14 @@ def trial_from_recording(handle, odom, cmd, task, controller, user, torque="grip
     path_error = np.array([p[1] for p in proj])
     k = max(1, int(round(0.5 * len(ot) / max(1e-9, ot[-1] - ot[0])))) if len(ot) > 1 else 1  # 0.5 s
     w_s = np.convolve(ow, np.ones(k) / k, mode="same")
-    phase = np.where(w_s > TURN_RATE, "L", np.where(w_s < -TURN_RATE, "R", "S"))
-    moving = np.abs(np.convolve(ov, np.ones(k) / k, mode="same")) > MOVING_SPEED
+    phase = np.where(w_s > turn_rate, "L", np.where(w_s < -turn_rate, "R", "S"))
+    moving = np.abs(np.convolve(ov, np.ones(k) / k, mode="same")) > moving_speed
     t = ot - ot[0]
     if moving.any():
         first, last = np.flatnonzero(moving)[[0, -1]]
         # the centred smoothing crosses the threshold a little before the walker does: the start is the first
         # unsmoothed sample above it from there
-        above = np.flatnonzero(np.abs(ov[first:]) > MOVING_SPEED)
+        above = np.flatnonzero(np.abs(ov[first:]) > moving_speed)
         first = first + (int(above[0]) if len(above) else 0)
         done = np.flatnonzero(progress >= course.length)
         finish = done[0] if len(done) else last

@@ -164,3 +164,25 @@ def test_a_real_trial_is_measured_from_odometry_and_the_grip_torque():
     assert 1.3 < e["mean"] <= 1.5 and e["n"] > 100
     sensor = report.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07", torque="sensor")
     assert set(sensor["wrist"][sensor["steady"]]) == {9.0}
+
+
+def test_non_finite_samples_of_a_real_trial_are_dropped_not_spread():
+    """A NaN in the odometry, the torque or the command drops that sample; the trial's figures stay finite."""
+    import math as m
+    from types import SimpleNamespace as N
+    from fuzzy_walker import report
+    odom, handle, cmd = [], [], []
+    for i in range(800):  # 16 s straight at 0.5 m/s after 1 s standing
+        t = i * 0.02
+        v = 0.5 if t >= 1.0 else 0.0
+        x = max(0.0, t - 1.0) * 0.5
+        bad = i % 97 == 50
+        odom.append(_odom(t, float("nan") if bad else x, 0.0, 0.0, v, float("nan") if bad else 0.0))
+        handle.append((t, N(grip_torque=float("nan") if bad else -0.3, yaw_torque=0.0)))
+        cmd.append((t, N(twist=N(angular=N(z=float("nan") if bad else 0.01 * (i % 3))))))
+    d = report.trial_from_recording(handle, odom, cmd, "S", "CC", "P07")
+    assert np.isfinite(d["path_error"]).all() and np.isfinite(d["yaw_rate_sd"])
+    assert np.isfinite(d["completion_time"]) and abs(d["completion_time"] - 10.0) < 0.1
+    assert set(d["wrist"][d["steady"]]) == {-0.3}
+    assert report.trial_from_recording([(0.0, N(grip_torque=float("nan"), yaw_torque=0.0))], odom, cmd, "S", "CC",
+                                       "P07") is None  # no usable torque at all
