@@ -26,6 +26,7 @@
 #include "fuzzy_walker/io/can_bus.h"
 #include "fuzzy_walker/io/ranger_driver.h"
 #include "fuzzy_walker/io/realtime.h"
+#include "fuzzy_walker/core/step_scheduler.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 
 namespace fuzzy_walker {
@@ -59,6 +60,8 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("require_mode_feedback", cfg_.require_mode_feedback, true);
     pnh.param("rate", rate_, 50.0);
     pnh.param("reconnect_period", reconnect_period_, 1.0);
+    pnh.param("phase_lock", phase_lock_, true);
+    pnh.param("send_delay", send_delay_, 0.003);
     pnh.param("publish_tf", publish_tf_, false);
     pnh.param("realtime_priority", realtime_priority_, 0);  // SCHED_FIFO of the receive thread; 0: normal
     pnh.param<std::string>("odom_frame", odom_frame_, "odom");
@@ -66,10 +69,12 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     const bool ok = (transport == "socketcan" || transport == "inproc") && (spot == "hold" || spot == "spin") &&
                     (spin == "angular" || spin == "lateral") && (enable_dlc == 1 || enable_dlc == 8) &&
                     cfg_.cmd_timeout > 0.0 && cfg_.cmd_timeout <= 0.5 && cfg_.feedback_timeout > 0.0 && rate_ >= 20.0 &&
-                    rate_ <= 200.0 && reconnect_period_ > 0.0;
+                    rate_ <= 200.0 && reconnect_period_ > 0.0 &&
+                    send_delay_ >= 0.0 && send_delay_ < 0.5 / rate_;
     if (!ok) {
       NODELET_FATAL("ranger_base: bad parameters (interface socketcan|inproc, spot_turn hold|spin, spin_bytes "
-                    "angular|lateral, enable_dlc 1|8, 0 < cmd_timeout <= 0.5 s, rate 20-200 Hz); not starting, "
+                    "angular|lateral, enable_dlc 1|8, 0 < cmd_timeout <= 0.5 s, rate 20-200 Hz, 0 <= send_delay < "
+                    "half a period); not starting, "
                     "so the base's own 500 ms timeout stops it");
       return;
     }
@@ -103,8 +108,11 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     cmd_sub_ = nh.subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     running_ = true;
     rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
+    // The send tick's phase follows the commands' (core::SendPhase): each 0x111 goes out send_delay after a
+    // command is expected, instead of 0-20 ms after it at random. The interval stays within 10 % of the period.
+    phase_ = core::SendPhase(1.0 / rate_, phase_lock_ ? send_delay_ : -1.0);
     // the base watchdog stays strict: a late tick counts its lateness (the base is the last line)
-    timer_.start(nh, 1.0 / rate_, [this](double /*lateness*/) { tick(); });
+    timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     slow_timer_.start(nh, 0.1, [this](double /*lateness*/) { slowTick(); });
   }
 
@@ -118,6 +126,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(1.0, "ranger_base: non-finite command rejected; sending zero");
     driver_->setCommand(v, w, now());
     std::lock_guard<std::mutex> lock(timing_mutex_);
+    phase_.onCommand(guardNow());
     cmd_stamp_ = msg->header.stamp;
     cmd_arrival_ = (ros::Time::now() - msg->header.stamp).toSec();
     cmd_new_ = true;
@@ -181,9 +190,15 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     }
   }
 
-  void tick() {
+  void tick(double lateness) {
     const double t = now();
     driver_->tick(t);
+    {
+      // the next frame from this tick's scheduled instant (a late tick does not push the stream back)
+      std::lock_guard<std::mutex> lock(timing_mutex_);
+      const double at = guardNow(), scheduled = at - lateness;
+      timer_.rearm(std::max(0.001, phase_.next(scheduled) - at));
+    }
     publishTiming();
     const io::RangerStatus s = driver_->status(t);
     publishHealth(s);
@@ -283,6 +298,9 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   std::unique_ptr<io::RangerDriver> driver_;
   std::string link_name_, odom_frame_, base_frame_;
   double rate_{50.0}, reconnect_period_{1.0};
+  bool phase_lock_{true};
+  double send_delay_{0.003};  // [s] after a command's expected arrival
+  core::SendPhase phase_{0.02, 0.003};
   bool publish_tf_{false};
   core::Odometry2D odom_;
   std::atomic<bool> running_{false};

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "fuzzy_walker/core/safety.h"
 #include "fuzzy_walker/core/step_scheduler.h"
@@ -122,4 +125,102 @@ TEST(StallClock, SupervisorForgivesItsOwnStallNotASilentSensor) {
   while (r == SafetyRule::Ok && t < 2.0) r = command(t += 0.02);
   EXPECT_EQ(r, SafetyRule::FtStale);
   EXPECT_NEAR(t - 1.2, p.ft_timeout, 0.021);
+}
+
+namespace {
+using fuzzy_walker::core::SendPhase;
+
+// Frames from a tick that starts at t = 0 and follows `phase`, commands every period at `offset` (+ `jitter`
+// alternating): the age of the newest command at each frame and the intervals between frames, after `settle` s.
+struct TickRun {
+  std::vector<double> ages, intervals;
+};
+TickRun runTick(SendPhase* phase, double offset, double jitter, double seconds, double settle) {
+  TickRun r;
+  double frame = 0.0, command = offset, last_command = -1.0;
+  int n = 0;
+  while (frame < seconds) {
+    while (command <= frame) {  // every command that arrived before this frame
+      phase->onCommand(command);
+      last_command = command;
+      ++n;
+      command = offset + n * kPeriod + ((n % 2) ? jitter : -jitter);
+    }
+    const double next = phase->next(frame);
+    if (frame >= settle) {
+      if (last_command >= 0) r.ages.push_back(frame - last_command);
+      r.intervals.push_back(next - frame);
+    }
+    frame = next;
+  }
+  return r;
+}
+}  // namespace
+
+TEST(SendPhase, FramesLockToTheCommandsWithASteadyInterval) {
+  SendPhase locked(kPeriod, 0.002);
+  const TickRun r = runTick(&locked, 0.0073, 0.0004, 10.0, 2.0);
+  ASSERT_GT(r.ages.size(), 300u);
+  for (double a : r.ages) {
+    // a fixed, small age: the delay, give or take the jitter (and the estimate's own wobble, 1/9 of it, from the
+    // 0.2 gain on alternating arrivals)
+    EXPECT_GE(a, 0.002 - 0.0004 * 10 / 9 - 1e-9);
+    EXPECT_LE(a, 0.002 + 0.0004 * 10 / 9 + 1e-9);
+  }
+  for (double i : r.intervals) {
+    EXPECT_GE(i, 0.9 * kPeriod - 1e-9);
+    EXPECT_LE(i, 1.1 * kPeriod + 1e-9);
+  }
+  // the same commands on a free-running tick: ages spread over the period
+  SendPhase off(kPeriod, -1.0);  // an invalid delay: free-running
+  const TickRun f = runTick(&off, 0.0073, 0.0004, 10.0, 2.0);
+  double worst = 0;
+  for (double a : f.ages) worst = std::max(worst, a);
+  EXPECT_GT(worst, 0.012);
+  for (double i : f.intervals) EXPECT_NEAR(i, kPeriod, 1e-12);
+}
+
+TEST(SendPhase, WhileLockingNoIntervalLeavesTheSlewBound) {
+  SendPhase p(kPeriod, 0.002, 0.1);
+  const TickRun r = runTick(&p, 0.0099, 0.0, 1.0, 0.0);  // commands half a period away from the tick's start
+  for (double i : r.intervals) {
+    EXPECT_GE(i, 0.9 * kPeriod - 1e-9);
+    EXPECT_LE(i, 1.1 * kPeriod + 1e-9);
+  }
+  EXPECT_NEAR(r.ages.back(), 0.002, 1e-6);  // locked within the second
+}
+
+TEST(SendPhase, OneLateCommandMovesThePhaseLittle) {
+  SendPhase p(kPeriod, 0.002);
+  for (int i = 0; i < 20; ++i) p.onCommand(1.0 + i * kPeriod);
+  const double before = p.arrival();
+  p.onCommand(1.0 + 20 * kPeriod + 0.008);  // 8 ms late (a stall of the controller's process)
+  EXPECT_NEAR(p.arrival() - (before + kPeriod), 0.2 * 0.008, 1e-9);
+  p.onCommand(1.0 + 21 * kPeriod);  // back on the grid
+  EXPECT_NEAR(p.arrival(), 1.0 + 21 * kPeriod + 0.8 * 0.2 * 0.008, 1e-9);
+}
+
+TEST(SendPhase, AGapOrAClockStepStartsTheGridOver) {
+  SendPhase p(kPeriod, 0.002, 0.1, 0.5);
+  EXPECT_FALSE(p.locked());
+  EXPECT_DOUBLE_EQ(p.next(3.0), 3.0 + kPeriod);  // no command yet: free-running
+  p.onCommand(1.0);
+  p.onCommand(1.0 + kPeriod);
+  p.onCommand(2.0 + 0.0071);  // after 0.98 s without commands
+  EXPECT_DOUBLE_EQ(p.arrival(), 2.0071);
+  p.onCommand(0.5);  // the clock went back
+  EXPECT_DOUBLE_EQ(p.arrival(), 0.5);
+  p.onCommand(std::nan(""));  // ignored
+  EXPECT_DOUBLE_EQ(p.arrival(), 0.5);
+  EXPECT_TRUE(std::isfinite(p.next(0.51)));
+}
+
+TEST(SendPhase, AbsurdSettingsRunFree) {
+  for (const SendPhase& p : {SendPhase(kPeriod, 0.011), SendPhase(kPeriod, 0.002, 0.0), SendPhase(kPeriod, 0.002, 0.6),
+                             SendPhase(kPeriod, std::nan("")), SendPhase(kPeriod, 0.002, 0.1, 0.01)}) {
+    SendPhase q = p;
+    q.onCommand(1.0077);
+    EXPECT_FALSE(q.locked());
+    EXPECT_DOUBLE_EQ(q.next(1.01), 1.01 + kPeriod);
+  }
 }

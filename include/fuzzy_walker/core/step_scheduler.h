@@ -57,5 +57,32 @@ class StallClock {
   double last_{0}, total_{0};
 };
 
+/// The phase of a periodic send tick (ranger_base's 0x111 stream), locked to the commands it carries. The
+/// controllers' control instants advance by exactly one period, so their commands arrive on a grid of their own;
+/// a free-running tick of the same rate writes each one 0-period later at random (10 ms on average at 50 Hz).
+/// Locked, each frame goes out `delay` after the expected arrival of a command: the command is a fixed, small
+/// time old at its frame. The phase is pulled in at most `max_slew` of a period per frame, so the stream stays
+/// steady (every interval within period * (1 +- max_slew)) while it locks, and when the commands' phase moves.
+/// A command later than `delay` waits one period for the next frame, so `delay` should cover the arrivals'
+/// jitter. Times in seconds on the tick's clock.
+class SendPhase {
+ public:
+  /// period [s] > 0; delay [s] in [0, period / 2); max_slew in (0, 0.5]; relock_after [s]: a gap in the commands
+  /// this long starts the grid over from the next one. Out-of-range values fall back to a free-running tick.
+  SendPhase(double period, double delay, double max_slew = 0.1, double relock_after = 0.5);
+  /// A new command arrived at `now`.
+  void onCommand(double now);
+  /// A frame was sent at `now`: when the next one is due (now + period, corrected toward the locked phase).
+  double next(double now) const;
+  bool locked() const { return locked_; }
+  /// The expected arrival of the latest command, on its grid [s] (meaningful while locked).
+  double arrival() const { return arrival_; }
+
+ private:
+  double period_, delay_, max_slew_, relock_after_;
+  bool enabled_, locked_{false};
+  double arrival_{0}, last_command_{0};
+};
+
 }  // namespace core
 }  // namespace fuzzy_walker

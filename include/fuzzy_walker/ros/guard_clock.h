@@ -41,6 +41,12 @@ class GuardTimer {
       });
     }
   }
+  /// The next tick in `delay` [s] from now, then every `delay` until the next rearm (a tick that sets its own
+  /// phase calls it every time).
+  void rearm(double delay) {
+    if (timer_.isValid()) timer_.setPeriod(ros::Duration(delay), true);
+    if (steady_.isValid()) steady_.setPeriod(ros::WallDuration(delay), true);
+  }
   void stop() {
     timer_.stop();
     steady_.stop();
