@@ -96,6 +96,7 @@ fw_warnings(${PROJECT_NAME}_io)
 # ---------------------------------------------------------------- nodelets (thin wrappers of the core)
 add_library(${PROJECT_NAME}_nodelets
   src/nodelets/conversions.cpp
+  src/ros/handle_stage.cpp
   src/nodelets/ft_input.cpp
   src/nodelets/keypoint_input.cpp
   src/nodelets/abduction_estimator.cpp

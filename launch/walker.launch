@@ -11,7 +11,8 @@
                start.
        Base:   RangerBase on can_device (SocketCAN). base_interface:=inproc puts it on an in-process CAN wire
                instead, for the simulator and the hardware-in-the-loop test.
-       Then FtInput, KeypointInput, AbductionEstimator, both controllers, the SafetySupervisor (always between
+       Then the handle stage (ft/handle; in FtDriver's receive thread, or the FtInput nodelet when the F/T
+       data comes from elsewhere or ft_handle_in_driver:=false), KeypointInput, AbductionEstimator, both controllers, the SafetySupervisor (always between
        the controllers and the base), WalkerViz, robot_state_publisher with the walker's URDF, and the
        diagnostic aggregator.
        Synthetic inputs and simulated devices are never part of this file: see demo.launch. -->
@@ -29,6 +30,7 @@
   <arg name="ft_port" default="49152" doc="its RDT UDP port"/>
   <arg name="ft_calibration_url" default="http://$(arg ft_address)/netftcalapi.xml"/>
   <arg name="ft_mode" default="realtime" doc="RDT streaming: realtime (0x0002) or buffered (0x0003)"/>
+  <arg name="ft_handle_in_driver" default="true" doc="with ft_source:=driver: the handle stage runs in FtDriver's receive thread (no FtInput nodelet, one hop less); false: FtInput on ft/raw"/>
   <arg name="ft_handle_rate" default="0" doc="[Hz] ft/handle rate: 0 every F/T sample (default), or 30-2000 as the mean of the samples in between (FtInput ~handle_rate)"/>
   <arg name="base_interface" default="socketcan" doc="socketcan (the real base on can_device) or inproc (simulator, hardware-in-the-loop test)"/>
   <arg name="can_device" default="can0" doc="SocketCAN interface of the Ranger Mini V3"/>
@@ -66,12 +68,14 @@
     <arg name="calibration_url" value="$(arg ft_calibration_url)"/>
     <arg name="mode" value="$(arg ft_mode)"/>
     <arg name="realtime_priority" value="$(eval int(realtime_priority) + 1 if int(realtime_priority) > 0 else 0)"/>
+    <arg name="handle_stage" value="$(arg ft_handle_in_driver)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/ft_input.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
     <arg name="handle_rate" value="$(arg ft_handle_rate)"/>
+    <arg name="in_driver" value="$(eval ft_source == 'driver' and ft_handle_in_driver)"/>
   </include>
 
   <!-- camera -->

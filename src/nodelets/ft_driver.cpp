@@ -1,5 +1,8 @@
 // ATI Axia80 / Net F/T driver over RDT (UDP 49152): a receive thread streams every record at the sensor's
 // rate, with sequence tracking, calibration from the sensor's XML, tare, diagnostics and a healthy signal.
+// With ~handle_stage the same thread also computes the handle quantities (HandleStage, named ft_input as the
+// FtInput nodelet is), so a record reaches ft/handle without a hop through a callback queue; ft/raw is then
+// built only while someone subscribes.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nodelet/nodelet.h>
@@ -11,6 +14,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 #include <thread>
@@ -22,6 +26,7 @@
 #include "fuzzy_walker/io/rdt_client.h"
 #include "fuzzy_walker/io/realtime.h"
 #include "fuzzy_walker/ros/guard_clock.h"
+#include "fuzzy_walker/ros/handle_stage.h"
 
 namespace fuzzy_walker {
 
@@ -54,6 +59,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
     pnh.param("realtime_priority", realtime_priority_, 0);  // SCHED_FIFO of the receive thread; 0: normal
     pnh.param("tare_samples", tare_samples_, 100);
     pnh.param("rcvbuf", rcvbuf_, 4 << 20);
+    pnh.param("handle_stage", handle_stage_, false);
     if ((mode != "realtime" && mode != "buffered") || (tare_mode != "software" && tare_mode != "host") ||
         decimation_ < 1 || !(timeout_ > 0.0) || !(ft_rate_ > 0.0) || tare_samples_ < 1 || port_ <= 0 || port_ > 65535 ||
         !std::isfinite(cal_.counts_per_force) || !std::isfinite(cal_.counts_per_torque) || cal_.counts_per_force < 0 ||
@@ -66,6 +72,16 @@ class FtDriverNodelet : public nodelet::Nodelet {
     clock_ = rdt::SampleClock(ft_rate_);
     tare_.setSamples(static_cast<std::size_t>(tare_samples_));
     software_tare_ = tare_mode == "software";
+    if (handle_stage_) {
+      ros::NodeHandle stage_nh(nh, "ft_input");  // the stage's name wherever it runs
+      std::string why;
+      stage_.reset(new HandleStage);
+      if (!stage_->init(nh, stage_nh, &why)) {
+        NODELET_FATAL("ft_driver: the handle stage (ft_input): %s; not starting: ft/healthy stays false", why.c_str());
+        stage_.reset();
+        return;
+      }
+    }
     if (!openSocket()) return;
     pub_ = nh.advertise<geometry_msgs::WrenchStamped>("ft/raw", 200);
     healthy_pub_ = nh.advertise<std_msgs::Bool>("ft/healthy", 2, true);
@@ -160,6 +176,10 @@ class FtDriverNodelet : public nodelet::Nodelet {
     // that clock (sim_ft_sensor ~sampling wrench), so its records keep their spacing however late they arrive.
     const ros::Time stamp(clock_.stamp(r.ft_sequence, received));
     if (rdt::statusIsError(r.status) || ++decimation_count_ % decimation_ != 0) return;  // never publish suspect data
+    ++published_;
+    if (stage_) stage_->process(v, stamp, frame_id_);
+    // FtInput subscribes when it does the handle stage; otherwise ft/raw is for tools and recordings only
+    if (pub_.getNumSubscribers() == 0) return;
     geometry_msgs::WrenchStamped::Ptr m(new geometry_msgs::WrenchStamped);
     m->header.stamp = stamp;
     m->header.frame_id = frame_id_;
@@ -170,7 +190,6 @@ class FtDriverNodelet : public nodelet::Nodelet {
     m->wrench.torque.y = v[4];
     m->wrench.torque.z = v[5];
     pub_.publish(geometry_msgs::WrenchStamped::ConstPtr(m));
-    ++published_;
   }
 
   bool tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
@@ -220,7 +239,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
     else d.summary(diagnostic_msgs::DiagnosticStatus::OK, "streaming");
     d.addf("rate_hz", "%.1f", rate);
     d.add("records", records);
-    d.add("published", published_.load());
+    d.add("passed_on", published_.load());  // to ft/raw or the handle stage
     {
       std::lock_guard<std::mutex> lock(tracker_mutex_);
       d.add("lost", tracker_.lost());
@@ -256,6 +275,8 @@ class FtDriverNodelet : public nodelet::Nodelet {
   rdt::SampleClock clock_;
   std::mutex tare_mutex_;
   core::WrenchTare tare_;
+  bool handle_stage_{false};
+  std::unique_ptr<HandleStage> stage_;  // ~handle_stage: the handle quantities in the receive thread
   ros::Publisher pub_, healthy_pub_;
   ros::ServiceServer tare_srv_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -1,0 +1,64 @@
+#pragma once
+// The handle quantities from the raw wrench (core::HandleModel: tare, walker frame, push, vertical load, yaw and
+// grip torque, contact), wired to ROS once for the two places they run:
+// - the FtInput nodelet, on ft/raw from any F/T source;
+// - the FtDriver's receive thread (~handle_stage true), where the Axia80's records go in straight from the
+//   socket, without a 1 kHz hop through a callback queue.
+// Either way the stage is named ft_input: its parameters, its dynamic_reconfigure server (HandleConfig) and
+// ft/tare live under <ns>/ft_input, so profiles, tools and rqt_reconfigure find it in one place.
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <memory>
+#include <string>
+
+#include "fuzzy_walker/HandleConfig.h"
+#include "fuzzy_walker/core/abduction.h"  // core::Side
+#include "fuzzy_walker/core/handle.h"
+#include "fuzzy_walker/core/handle_average.h"
+#include "fuzzy_walker/core/reconfigure_guard.h"
+
+namespace fuzzy_walker {
+
+class HandleStage {
+ public:
+  /// nh: the graph's namespace (ft/handle, ft/wrench, ft/tare); pnh: the stage's own (<ns>/ft_input). False, with
+  /// the reason, on an absurd parameter or a missing working side: the caller does not start, so no handle input
+  /// exists and the controllers command zero.
+  bool init(ros::NodeHandle& nh, ros::NodeHandle& pnh, std::string* why);
+  /// One sample of the raw wrench in the sensor frame `frame`, stamped on the sensor's sample clock. Publishes
+  /// ft/wrench (while someone subscribes) and ft/handle (every sample, or at ~handle_rate). Safe to call from
+  /// any one thread while reconfigure and ft/tare run on the callback queue.
+  void process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame);
+
+ private:
+  static int axisIndex(const std::string& a);
+  void reconfigure(HandleConfig& c);
+  bool haveGeometry(const std::string& sensor_frame);
+  bool tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
+
+  std::string base_frame_, grip_frame_;
+  int tare_samples_{50};
+  double handle_rate_{0.0};  // [Hz] ft/handle output rate, 0: every sample
+  core::HandleAverager averager_;
+  core::OutputGate gate_;
+  core::Side side_{core::Side::Right};
+  core::HandleGeometry geometry_;
+  core::HandleModel model_;
+  bool have_geometry_{false};
+  boost::recursive_mutex mutex_;
+  core::ReconfigureGuard<HandleConfig> guard_{HandleConfig::__getDefault__()};
+  std::shared_ptr<dynamic_reconfigure::Server<HandleConfig>> server_;
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::shared_ptr<tf2_ros::TransformListener> tf_listener_;
+  unsigned long rejected_{0};
+  ros::Publisher wrench_pub_, handle_pub_;
+  ros::ServiceServer tare_srv_;
+};
+
+}  // namespace fuzzy_walker

@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""The handle stage in FtDriver's receive thread: ft/handle at ~handle_rate (100 Hz) on the sensor's sample clock
+with no FtInput nodelet in the graph; the stage keeps its name (its reconfigure server and ft/tare under
+ft_input); ft/raw comes at the sensor's rate once someone subscribes."""
+import sys
+import time
+import unittest
+
+import rosnode
+import rospy
+import rostest
+from dynamic_reconfigure.client import Client
+from fuzzy_walker.msg import HandleInput
+from geometry_msgs.msg import WrenchStamped
+from std_srvs.srv import Trigger
+
+from walker_test_util import Collector
+
+
+class DriverHandle(unittest.TestCase):
+    def test_handle_from_the_driver_thread(self):
+        handle = Collector("ft/handle", HandleInput)
+        self.assertIsNotNone(handle.wait_for(lambda m: True, 20.0), "no ft/handle from the driver")
+        time.sleep(3.0)
+        msgs = [m for _, m in handle.items][-200:]
+        span = msgs[-1].header.stamp.to_sec() - msgs[0].header.stamp.to_sec()
+        rate = (len(msgs) - 1) / span
+        print("ft/handle: %.1f Hz of sample stamps" % rate)
+        self.assertAlmostEqual(rate, 100.0, delta=3.0)
+        self.assertTrue(all(m.header.frame_id == "ft_sensor" for m in msgs))
+        self.assertNotIn("/ft_input", rosnode.get_node_names(), "an FtInput nodelet runs beside the driver's stage")
+
+        # the stage under its own name: reconfigure and the host tare
+        client = Client("ft_input", timeout=10.0)
+        cfg = client.update_configuration({"contact_hold_effort": 9.0})
+        self.assertAlmostEqual(cfg["contact_hold_effort"], 9.0)
+        rospy.wait_for_service("ft/tare", 5.0)
+        self.assertTrue(rospy.ServiceProxy("ft/tare", Trigger)().success)
+        handle.clear()
+        time.sleep(0.5)
+        after = [m for _, m in handle.items]
+        self.assertGreater(len(after), 20)
+        self.assertLess(abs(after[-1].push_force), 0.5, "the push is not tared away: %.2f N" % after[-1].push_force)
+
+        # ft/raw once subscribed: every record
+        raw = Collector("ft/raw", WrenchStamped)
+        self.assertIsNotNone(raw.wait_for(lambda m: True, 10.0), "no ft/raw with a subscriber")
+        raw.clear()
+        time.sleep(2.0)
+        n = len(raw.items)
+        print("ft/raw: %d messages in 2 s" % n)
+        self.assertGreater(n, 1000)  # 2000 sent; a busy machine may drop some from this Python subscriber
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_ft_driver_handle")
+    rostest.rosrun("fuzzy_walker", "ft_driver_handle", DriverHandle, sys.argv)
