@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""Every performance figure of issue 9 in one run, printed as one table with its target (scripts/bench.sh).
+"""Every performance figure in one run, printed as one table with its target and verdict (scripts/bench.sh).
 
-1-2, 5: bench/stack_bench.py (latency paths A and B, one manager vs standalone, CPU, RSS, command age);
-3: bench_fuzzy_engine (Google Benchmark, fuzzy_walker's engine beside fuzzylite);
-4: bench/ft_rate.py (F/T driver, the highest tested rate with zero loss).
+- bench/stack_bench.py: the old and the new F/T path side by side on the same input (processing latency, the
+  end-to-end paths, command age, CPU, RSS), and the new one in standalone processes;
+- bench_fuzzy_engine (Google Benchmark): fuzzy_walker's engine beside fuzzylite, the median of 5 runs;
+- bench/ft_rate.py: the F/T driver's highest tested rate with zero loss;
+- the core test's 2 Hz twist: what the controller sees, every sample against the 100 Hz mean.
 """
 import json
 import os
@@ -20,10 +22,31 @@ def run(cmd, **kw):
     return subprocess.run(cmd, capture_output=True, text=True, **kw)
 
 
+# The walker's defaults (walker.launch): the handle stage in FtDriver's thread, ft/handle at ft_handle_rate.
+DEFAULT = "driver_100"
+COLUMNS = (("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
+           ("driver_100", "driver stage, 100 Hz"), ("driver_100_standalone", "driver stage, 100 Hz, standalone"))
+
+
+def engine_runs(engine, n=5):
+    """Median of n runs of the engine benchmark: (ours us, fuzzylite 100 us, ratio 100, fuzzylite matched us,
+    ratio matched, every run's ratio at 100)."""
+    runs = []
+    for _ in range(n):
+        txt = run([engine, "--benchmark_min_time=0.5"]).stdout
+        ours = float(re.search(r"engine \(exact centroid\): ([0-9.]+) us", txt).group(1))
+        fl100 = re.search(r"resolution 100: +([0-9.]+) us +-> ratio ([0-9.]+)x", txt)
+        fl140 = re.search(r"resolution (\d+) \(coarsest.*?: ([0-9.]+) us +-> ratio ([0-9.]+)x", txt)
+        runs.append((ours, float(fl100.group(1)), float(fl100.group(2)), fl140.group(1) if fl140 else "-",
+                     float(fl140.group(2)) if fl140 else 0.0, float(fl140.group(3)) if fl140 else 0.0))
+    runs.sort(key=lambda r: r[2])
+    mid = runs[len(runs) // 2]
+    return mid, [r[2] for r in runs]
+
+
 def main():
     seconds = float(os.environ.get("FW_BENCH_SECONDS", "60"))
     engine = os.environ["FW_BENCH_ENGINE"]
-    rows = []
 
     with tempfile.NamedTemporaryFile(suffix=".json", delete=False) as f:
         out_json = f.name
@@ -35,18 +58,9 @@ def main():
         return 1
     s = json.load(open(out_json))
     os.unlink(out_json)
-    one, sep, dec = s["one_manager"], s["standalone"], s["one_manager_handle100"]
+    new, sep = s[DEFAULT], s["driver_100_standalone"]
 
-    def lat(name, key):
-        a, b = one[key], sep[key]
-        return (name, "%.0f / %.0f / %.0f" % (a["p50"], a["p99"], a["max"]),
-                "%.0f / %.0f / %.0f" % (b["p50"], b["p99"], b["max"]), "%.1f× / %.1f×" % (b["p50"] / a["p50"], b["p99"] / a["p99"]))
-
-    r = run([engine, "--benchmark_min_time=0.5"])
-    txt = r.stdout
-    ours = float(re.search(r"engine \(exact centroid\): ([0-9.]+) us", txt).group(1))
-    fl100 = re.search(r"resolution 100: +([0-9.]+) us +-> ratio ([0-9.]+)x", txt)
-    fl140 = re.search(r"resolution 140 .*?: ([0-9.]+) us +-> ratio ([0-9.]+)x", txt)
+    (ours, fl100, ratio100, matched, flm, ratiom), ratios = engine_runs(engine)
 
     rates = ["1000", "4000", "7000", "7812", "9000"]
     r = run([sys.executable, os.path.join(HERE, "ft_rate.py")] + rates)
@@ -57,48 +71,58 @@ def main():
             ft_lines.append("%s Hz sent, %s received, %s lost" % (m.group(1), m.group(2), m.group(3)))
             if int(m.group(3)) == 0 and int(m.group(4)) == 0:
                 lossless = max(lossless, float(m.group(1)))
-
-    ok = lambda c: "met" if c else "**missed**"  # noqa: E731
-    a99, s99 = one["path_a_us"]["p99"], sep["path_a_us"]["p99"]
-    print()
-    print("| figure | one manager | standalone processes | ratio (standalone / one) | target | verdict |")
-    print("|---|---|---|---|---|---|")
-    n = lat("1A. RDT packet -> command at ranger_base [µs] p50 / p99 / max", "path_a_us")
-    print("| %s | %s | %s | %s | p99 ≤ 500 µs, ≥ 2× lower than standalone | %s, %s |" % (
-        n + (ok(a99 <= 500), ok(s99 / a99 >= 2.0))))
-    n = lat("1B. RDT packet -> 0x111 frame written [µs] p50 / p99 / max", "path_b_us")
-    print("| %s | %s | %s | %s | (includes the wait for the 50 Hz send tick) | |" % n)
-    print("| 2. CPU of the stack at 1 kHz F/T, 30 Hz skeleton, 50 Hz CAN [%% of one core], %.0f s | %.1f | %.1f | | ≤ 10 %% | %s |" % (
-        seconds, one["cpu_percent"], sep["cpu_percent"], ok(one["cpu_percent"] <= 10.0)))
-    print("| 2. RSS of the stack: start -> end [MB], growth | %.1f -> %.1f, %+.2f | %.1f -> %.1f, %+.2f | | growth < 1 MB | %s |" % (
-        one["rss_kb"][0][1] / 1024, one["rss_kb"][-1][1] / 1024, one["rss_growth_kb"] / 1024,
-        sep["rss_kb"][0][1] / 1024, sep["rss_kb"][-1][1] / 1024, sep["rss_growth_kb"] / 1024,
-        ok(one["rss_growth_kb"] < 1024)))
-    print("| 3. fuzzy inference [µs]: fuzzy_walker / fuzzylite res. 100 / res. 140 | %.3f / %s / %s | | %s× / %s× | ≥ 50× vs fuzzylite (res. 100) | %s |" % (
-        ours, fl100.group(1), fl140.group(1), fl100.group(2), fl140.group(2), ok(float(fl100.group(2)) >= 50)))
-    print("| 4. F/T driver, highest tested rate with zero loss [Hz] | %.0f | | | ≥ 7000 Hz | %s |" % (lossless, ok(lossless >= 7000)))
-    age = one["command_age_us"]
-    print("| 5. command age at each 0x111 frame [µs] p50 / p99 / max | %.0f / %.0f / %.0f | %.0f / %.0f / %.0f | | ≤ 21,000 µs (1 ms beyond the 20 ms period) | %s |" % (
-        age["p50"], age["p99"], age["max"], sep["command_age_us"]["p50"], sep["command_age_us"]["p99"],
-        sep["command_age_us"]["max"], ok(age["p99"] <= 21000)))
-    print()
-    # the old and the new F/T path on the same input, in this run: ft/handle for every sample vs at 100 Hz
     r = run([os.environ["FW_BENCH_CORE_TEST"], "--gtest_filter=HandleAverager.TracksATwoHertzTwist*"])
     twist = re.search(r"every sample ([0-9.]+), 100 Hz mean ([0-9.]+), 50 Hz mean ([0-9.]+)", r.stdout)
-    print("| F/T path, one manager | ft/handle every sample (1 kHz) | ft/handle at 100 Hz, mean of the samples between |")
-    print("|---|---|---|")
-    print("| CPU of the stack [%% of one core] | %.1f | %.1f |" % (one["cpu_percent"], dec["cpu_percent"]))
-    for name, key in (("RDT packet -> command at ranger_base [µs] p50 / p99", "path_a_us"),
-                      ("command age at each 0x111 frame [µs] p50 / p99", "command_age_us")):
-        print("| %s | %.0f / %.0f | %.0f / %.0f |" % (name, one[key]["p50"], one[key]["p99"], dec[key]["p50"],
-                                                     dec[key]["p99"]))
+
+    ok = lambda c: "met" if c else "**missed**"  # noqa: E731
+
+    def cells(key, fmt, with_max=False):
+        out = []
+        for name, _ in COLUMNS:
+            x = s[name].get(key)
+            out.append("-" if not x else (fmt % ((x["p50"], x["p99"], x["max"]) if with_max else (x["p50"], x["p99"]))))
+        return out
+
+    print()
+    print("Default (walker.launch): %s. Verdicts are on the default; the ratio on the default in one manager "
+          "against the same in standalone processes." % dict(COLUMNS)[DEFAULT])
+    print()
+    print("| figure | " + " | ".join(c for _, c in COLUMNS) + " | target | verdict |")
+    print("|---|" + "---|" * (len(COLUMNS) + 2))
+    proc, proc_sep = new["processing_us"], sep["processing_us"]
+    row = lambda name, vals, target, verdict: print(  # noqa: E731
+        "| %s | %s | %s | %s |" % (name, " | ".join(vals), target, verdict))
+    row("2. processing: datagram read by FtDriver -> command at ranger_base [µs] p50 / p99 (probe window, n %d)"
+        % proc["n"], cells("processing_us", "%.0f / %.0f"),
+        "p99 ≤ 500 µs; ≥ 2× lower than standalone (%.1f× at p99)" % (proc_sep["p99"] / proc["p99"]),
+        "%s, %s" % (ok(proc["p99"] <= 500), ok(proc_sep["p99"] / proc["p99"] >= 2.0)))
+    row("2. ranger_base: command received -> its first 0x111 written [µs] p50 / p99", cells("base_hop_us", "%.0f / %.0f"),
+        "(send_delay 3 ms after the expected arrival)", "")
+    row("1A. RDT packet -> command at ranger_base [µs] p50 / p99 / max (sensor stamp on)",
+        cells("path_a_us", "%.0f / %.0f / %.0f", True), "(includes the simulator's and the loopback's jitter)", "")
+    row("1B. RDT packet -> 0x111 frame written [µs] p50 / p99 / max", cells("path_b_us", "%.0f / %.0f / %.0f", True), "", "")
+    age = new["command_age_us"]
+    row("3. command age at each 0x111 frame [µs] p50 / p99 / max", cells("command_age_us", "%.0f / %.0f / %.0f", True),
+        "p99 ≤ 21,000 µs", ok(age["p99"] <= 21000))
+    row("2. CPU of the stack at 1 kHz F/T, 30 Hz skeleton, 50 Hz CAN [%% of one core], %.0f s" % seconds,
+        ["%.1f" % s[n]["cpu_percent"] for n, _ in COLUMNS], "≤ 10 %", ok(new["cpu_percent"] <= 10.0))
+    row("2. RSS of the stack: start -> end [MB], growth",
+        ["%.1f -> %.1f, %+.2f" % (s[n]["rss_kb"][0][1] / 1024, s[n]["rss_kb"][-1][1] / 1024, s[n]["rss_growth_kb"] / 1024)
+         for n, _ in COLUMNS], "growth < 1 MB", ok(all(s[n]["rss_growth_kb"] < 1024 for n, _ in COLUMNS)))
+    blank = [""] * (len(COLUMNS) - 1)
+    row("4. fuzzy inference [µs], median of 5 runs: fuzzy_walker / fuzzylite res. 100 (res. %s)" % matched,
+        ["%.3f / %.3f (%.3f): %.1f× (%.1f×); runs %s" % (ours, fl100, flm, ratio100, ratiom,
+                                                       ", ".join("%.1f×" % x for x in ratios))] + blank,
+        "≥ 50× vs fuzzylite res. 100", ok(ratio100 >= 50))
+    row("F/T driver, highest tested rate with zero loss [Hz]", ["%.0f" % lossless] + blank, "≥ 7000 Hz", ok(lossless >= 7000))
     if twist:
-        print("| 2 Hz wrist twist (1 N m) on an 83 Hz, 0.3 N m vibration and 0.1 N m noise, rms error of what the "
-              "50 Hz step sees [N m] (core::HandleAverager) | %s | %s |" % (twist.group(1), twist.group(2)))
+        row("2 Hz wrist twist (1 N m) on an 83 Hz, 0.3 N m vibration and 0.1 N m noise: rms error of what the 50 Hz "
+            "step sees [N m] (core::HandleAverager)", [twist.group(1), twist.group(1), twist.group(2), twist.group(2)],
+            "the mean tracks better than every sample", ok(float(twist.group(2)) < float(twist.group(1))))
     print()
     print("F/T: " + "; ".join(ft_lines))
-    print("frames: %d in one manager (%.1f Hz), %d standalone; stack processes: %d and %d" % (
-        one["frames"], one["frame_rate_hz"], sep["frames"], one["processes"], sep["processes"]))
+    print("frames: " + ", ".join("%s %d (%.1f Hz, %d processes)" % (n, s[n]["frames"], s[n]["frame_rate_hz"],
+                                                                   s[n]["processes"]) for n, _ in COLUMNS))
     return 0
 
 

@@ -4,19 +4,26 @@
 The walker graph (walker.launch, inputs external, simulated base on the in-process CAN wire) runs on its own
 ROS master with the simulated Axia80 streaming real-time RDT at 1 kHz (one record per UDP packet) into the
 FtDriver nodelet, a 30 Hz BODY_18 skeleton from this script, and the RangerBase nodelet writing 0x111 at
-50 Hz. It runs twice, in one run of this script: all nodelets in one manager, then every nodelet in a process
-of its own (`nodelet standalone`; ranger_base and the simulated base stay together, the in-process wire
-needs one process), then one manager again with ft/handle decimated to 100 Hz (FtInput ~handle_rate, the mean of
-the samples in between) instead of every sample: the old and the new F/T path on the same input.
+50 Hz. The simulated sensor runs at nice 10, below the stack, so that on two shared cores its own stalls
+disturb the stack's figures less; the simulated base cannot be niced apart (the in-process CAN wire needs it in
+ranger_base's process) and is counted with the stack. Each configuration of CONFIGS runs in turn:
+- old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
+- driver: the handle stage in FtDriver's receive thread (walker.launch's default), every sample;
+- driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between;
+- driver_100 standalone: every nodelet in a process of its own (ranger_base and the simulated base together).
 
 RangerBase publishes base/command_timing (~publish_timing) for every 0x111 frame. A command's stamp is the
 stamp of the newest F/T sample behind it: the driver's RDT sample time, i.e. the moment the packet left the
 simulated sensor plus the smallest loopback delay seen (microseconds). So, per command:
 - path A = received by ranger_base - stamp  (RDT packet -> command ready at the CAN output nodelet);
-- path B = first 0x111 frame carrying it written - stamp  (-> CAN frame written; includes the wait for the
-  base's 50 Hz send tick);
-- command age = every frame's write time - stamp.
-CPU is the graph processes' user+system time over the window, in % of one core; RSS is sampled every 5 s.
+- path B = first 0x111 frame carrying it written - stamp  (-> CAN frame written);
+- command age = every frame's write time - stamp;
+and, from a probe window after the main one, joined with FtDriver's ft/receipt (the ROS time each sample's
+datagram was read; built only while subscribed, so the main window does not pay for it):
+- processing = received by ranger_base - datagram read by FtDriver  (the stack's own work, without the
+  simulator's jitter and the loopback);
+- base hop = first frame written - received by ranger_base.
+CPU is the graph processes' user+system time over the main window, in % of one core; RSS is sampled every 5 s.
 
 Usage: bench/stack_bench.py [--seconds 60] [--json FILE]     (run from scripts/bench.sh)
 """
@@ -35,7 +42,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.realpath(__file__))
 
 LAUNCH = """<launch>
-  <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor">
+  <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor" launch-prefix="nice -n 10">
     <param name="rate" value="1000"/><param name="records_per_packet" value="1"/>
     <param name="port" value="{rdt}"/><param name="http_port" value="{http}"/>
     <rosparam param="wrench">[15.0, 0.0, 0.0, 0.0, 0.0, 0.3]</rosparam>
@@ -45,10 +52,10 @@ LAUNCH = """<launch>
     <arg name="ft_address" value="127.0.0.1"/><arg name="ft_port" value="{rdt}"/>
     <arg name="ft_calibration_url" value="http://127.0.0.1:{http}/netftcalapi.xml"/>
     <arg name="standalone" value="{standalone}"/>
+    <arg name="ft_handle_in_driver" value="{in_driver}"/><arg name="ft_handle_rate" value="{handle_rate}"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
   <param name="ranger_base/publish_timing" value="true"/>
-  <param name="ft_input/handle_rate" value="{handle_rate}"/>
 </launch>"""
 
 
@@ -109,17 +116,20 @@ def graph_pids(launch_pid):
     return out
 
 
-# name -> (every nodelet in its own process, FtInput ~handle_rate [Hz], 0: every sample)
-CONFIGS = {"one_manager": (False, 0.0), "standalone": (True, 0.0), "one_manager_handle100": (False, 100.0)}
+# name -> (every nodelet in its own process, handle stage in FtDriver's thread, ft/handle rate [Hz], 0: every sample)
+CONFIGS = {"old": (False, False, 0.0), "driver": (False, True, 0.0), "driver_100": (False, True, 100.0),
+           "driver_100_standalone": (True, True, 100.0)}
+PROBE_SECONDS = 15.0
 
 
-def run_config(standalone, seconds, log, handle_rate=0.0):
+def run_config(standalone, in_driver, handle_rate, seconds, log):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
     with tempfile.NamedTemporaryFile("w", suffix=".launch", delete=False) as f:
         f.write(LAUNCH.format(rdt=free_port(socket.SOCK_DGRAM), http=free_port(),
-                              standalone="true" if standalone else "false", handle_rate=handle_rate))
+                              standalone="true" if standalone else "false", handle_rate=handle_rate,
+                              in_driver="true" if in_driver else "false"))
         launch_file = f.name
     proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
                             stderr=subprocess.STDOUT, start_new_session=True)
@@ -138,7 +148,7 @@ def run_config(standalone, seconds, log, handle_rate=0.0):
 def measure(proc, seconds):
     import rosgraph
     import rospy
-    from fuzzy_walker.msg import CommandTiming, Keypoint3D, Skeleton
+    from fuzzy_walker.msg import CommandTiming, Keypoint3D, SampleReceipt, Skeleton
     from fuzzy_walker.sim.skeleton import body18
 
     t0 = time.monotonic()
@@ -181,14 +191,33 @@ def measure(proc, seconds):
     wall = time.monotonic() - w0
     cpu = sum(cpu_ticks(p) - c0[p] for p in pids) / os.sysconf("SC_CLK_TCK") / wall * 100.0
     frames = list(timings)
+    # probe window: the datagram times of every sample, to take the stack's own processing apart
+    receipts = {}
+    probe = rospy.Subscriber("ft/receipt", SampleReceipt,
+                             lambda m: receipts.__setitem__(m.header.stamp.to_nsec(), m.received.to_sec()),
+                             queue_size=2000, tcp_nodelay=True)
+    time.sleep(2.0)
+    timings.clear()
+    time.sleep(PROBE_SECONDS)
+    probed = list(timings)
+    probe.unregister()
     timer.shutdown()
     rospy.signal_shutdown("done")
+    processing, base_hop = [], []
+    for t in probed:
+        if t.first_frame:
+            base_hop.append(t.frame_age - t.arrival_latency)
+            got = receipts.get(t.header.stamp.to_nsec())
+            if got is not None:
+                processing.append(t.header.stamp.to_sec() + t.arrival_latency - got)
     a = np.array([t.arrival_latency for t in frames if t.first_frame]) * 1e6
     b = np.array([t.frame_age for t in frames if t.first_frame]) * 1e6
     age = np.array([t.frame_age for t in frames]) * 1e6
     pct = lambda x: {"p50": float(np.percentile(x, 50)), "p99": float(np.percentile(x, 99)),  # noqa: E731
                      "max": float(np.max(x)), "n": int(len(x))} if len(x) else None
     return {"path_a_us": pct(a), "path_b_us": pct(b), "command_age_us": pct(age), "cpu_percent": cpu,
+            "processing_us": pct(np.array(processing) * 1e6), "base_hop_us": pct(np.array(base_hop) * 1e6),
+            "probe_commands": sum(1 for t in probed if t.first_frame),
             "processes": len(pids), "rss_kb": rss, "rss_growth_kb": rss[-1][1] - rss[1][1] if len(rss) > 1 else 0,
             "frames": len(frames), "frame_rate_hz": len(frames) / wall}
 
@@ -223,6 +252,6 @@ if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[1] == "--child":
         name = sys.argv[2]
         secs = float(sys.argv[4])
-        print(json.dumps(run_config(CONFIGS[name][0], secs, sys.stderr, CONFIGS[name][1])))
+        print(json.dumps(run_config(*CONFIGS[name], secs, sys.stderr)))
     else:
         main()

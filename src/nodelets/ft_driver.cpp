@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "fuzzy_walker/SampleReceipt.h"
 #include "fuzzy_walker/core/rdt_protocol.h"
 #include "fuzzy_walker/core/wrench_tare.h"
 #include "fuzzy_walker/io/netft_calibration.h"
@@ -85,13 +86,13 @@ class FtDriverNodelet : public nodelet::Nodelet {
     if (!openSocket()) return;
     pub_ = nh.advertise<geometry_msgs::WrenchStamped>("ft/raw", 200);
     healthy_pub_ = nh.advertise<std_msgs::Bool>("ft/healthy", 2, true);
+    receipt_pub_ = nh.advertise<SampleReceipt>("ft/receipt", 200);
     tare_srv_ = nh.advertiseService("ft/sensor_tare", &FtDriverNodelet::tare, this);
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("netft@" + address_);
     updater_->add("ft_sensor", this, &FtDriverNodelet::diagnose);
     running_ = true;
     rx_ = std::thread(&FtDriverNodelet::receiveLoop, this);  // calibration fetch and streaming never block onInit
-    health_timer_ = nh.createSteadyTimer(ros::WallDuration(0.005), &FtDriverNodelet::healthTick, this);
     diag_timer_ = nh.createSteadyTimer(ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->update(); });
   }
 
@@ -125,7 +126,10 @@ class FtDriverNodelet : public nodelet::Nodelet {
       while (running_ && !io::fetchNetFtCalibration(calibration_url_, 1.0, &fetched, &error)) {
         NODELET_ERROR_THROTTLE(5.0, "ft_driver: calibration unavailable (%s); set ~counts_per_force and "
                                "~counts_per_torque to override. Retrying.", error.c_str());
-        for (int i = 0; i < 20 && running_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        for (int i = 0; i < 20 && running_; ++i) {
+          healthTick();  // unhealthy, said at the heartbeat's rate
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
       }
       if (!running_) return;
       if (cal_.counts_per_force <= 0) cal_.counts_per_force = fetched.counts_per_force;
@@ -146,10 +150,20 @@ class FtDriverNodelet : public nodelet::Nodelet {
       }
       records.clear();
       unsigned long malformed = 0;
-      if (client_.receive(20, &records, &malformed) == 0) continue;
-      const double received = wallNow(), arrived = monoNow();
-      malformed_ += malformed;
-      for (const rdt::Record& r : records) handle(r, received, arrived);
+      // The health is judged here, at most every kHealthPeriod, not on a timer of the callback queue: a 200 Hz
+      // timer cost three thread wake-ups per tick; this thread is awake for every packet anyway, and the short
+      // poll keeps judging a silent sensor at the same rate.
+      const int got = client_.receive(static_cast<int>(kHealthPeriod * 1000), &records, &malformed);
+      if (got > 0) {
+        const double received = wallNow(), arrived = monoNow();
+        malformed_ += malformed;
+        for (const rdt::Record& r : records) handle(r, received, arrived);
+      }
+      const double now_health = monoNow();
+      if (now_health - last_health_ >= kHealthPeriod || now_health < last_health_) {
+        last_health_ = now_health;
+        healthTick();
+      }
     }
   }
 
@@ -177,6 +191,13 @@ class FtDriverNodelet : public nodelet::Nodelet {
     const ros::Time stamp(clock_.stamp(r.ft_sequence, received));
     if (rdt::statusIsError(r.status) || ++decimation_count_ % decimation_ != 0) return;  // never publish suspect data
     ++published_;
+    if (receipt_pub_.getNumSubscribers() > 0) {  // monitoring only: when the stack had this sample
+      SampleReceipt::Ptr rc(new SampleReceipt);
+      rc->header.stamp = stamp;
+      rc->header.frame_id = frame_id_;
+      rc->received = ros::Time(received);
+      receipt_pub_.publish(SampleReceipt::ConstPtr(rc));
+    }
     if (stage_) stage_->process(v, stamp, frame_id_);
     // FtInput subscribes when it does the handle stage; otherwise ft/raw is for tools and recordings only
     if (pub_.getNumSubscribers() == 0) return;
@@ -205,7 +226,8 @@ class FtDriverNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  void healthTick(const ros::SteadyTimerEvent&) {
+  // On the receive thread only (the state below is that thread's).
+  void healthTick() {
     const double silence = monoNow() - last_record_.load();
     const bool healthy = calibrated_ && silence <= timeout_ && !rdt::statusIsError(status_.load());
     // The heartbeat period is in ROS time, the clock the safety supervisor judges freshness by: under a
@@ -277,10 +299,12 @@ class FtDriverNodelet : public nodelet::Nodelet {
   core::WrenchTare tare_;
   bool handle_stage_{false};
   std::unique_ptr<HandleStage> stage_;  // ~handle_stage: the handle quantities in the receive thread
-  ros::Publisher pub_, healthy_pub_;
+  ros::Publisher pub_, healthy_pub_, receipt_pub_;
   ros::ServiceServer tare_srv_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
-  ros::SteadyTimer health_timer_, diag_timer_;
+  ros::SteadyTimer diag_timer_;
+  static constexpr double kHealthPeriod = 0.005;  // [s] how often the receive thread judges the health
+  double last_health_{-1e9};
 };
 
 }  // namespace fuzzy_walker
