@@ -96,6 +96,8 @@ def main():
         % proc["n"], cells("processing_us", "%.0f / %.0f"),
         "p99 ≤ 500 µs; ≥ 2× lower than standalone (%.1f× at p99)" % (proc_sep["p99"] / proc["p99"]),
         "%s, %s" % (ok(proc["p99"] <= 500), ok(proc_sep["p99"] / proc["p99"] >= 2.0)))
+    row("2. delivery: RDT packet (stamp) -> datagram read by FtDriver [µs] p50 / p99", cells("delivery_us", "%.0f / %.0f"),
+        "(the simulated sensor, the loopback, the receive thread's wake-up)", "")
     row("2. ranger_base: command received -> its first 0x111 written [µs] p50 / p99", cells("base_hop_us", "%.0f / %.0f"),
         "(send_delay 3 ms after the expected arrival)", "")
     row("1A. RDT packet -> command at ranger_base [µs] p50 / p99 / max (sensor stamp on)",

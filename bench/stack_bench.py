@@ -22,7 +22,9 @@ and, from a probe window after the main one, joined with FtDriver's ft/receipt (
 datagram was read; built only while subscribed, so the main window does not pay for it):
 - processing = received by ranger_base - datagram read by FtDriver  (the stack's own work, without the
   simulator's jitter and the loopback);
-- base hop = first frame written - received by ranger_base.
+- base hop = first frame written - received by ranger_base;
+- delivery = datagram read by FtDriver - stamp  (the simulated sensor's sending, the loopback, the wake-up of
+  the receive thread: what the stamp carries that is not the stack's processing).
 CPU is the graph processes' user+system time over the main window, in % of one core; RSS is sampled every 5 s.
 
 Usage: bench/stack_bench.py [--seconds 60] [--json FILE]     (run from scripts/bench.sh)
@@ -203,13 +205,14 @@ def measure(proc, seconds):
     probe.unregister()
     timer.shutdown()
     rospy.signal_shutdown("done")
-    processing, base_hop = [], []
+    processing, base_hop, delivery = [], [], []
     for t in probed:
         if t.first_frame:
             base_hop.append(t.frame_age - t.arrival_latency)
             got = receipts.get(t.header.stamp.to_nsec())
             if got is not None:
                 processing.append(t.header.stamp.to_sec() + t.arrival_latency - got)
+                delivery.append(got - t.header.stamp.to_sec())
     a = np.array([t.arrival_latency for t in frames if t.first_frame]) * 1e6
     b = np.array([t.frame_age for t in frames if t.first_frame]) * 1e6
     age = np.array([t.frame_age for t in frames]) * 1e6
@@ -217,6 +220,7 @@ def measure(proc, seconds):
                      "max": float(np.max(x)), "n": int(len(x))} if len(x) else None
     return {"path_a_us": pct(a), "path_b_us": pct(b), "command_age_us": pct(age), "cpu_percent": cpu,
             "processing_us": pct(np.array(processing) * 1e6), "base_hop_us": pct(np.array(base_hop) * 1e6),
+            "delivery_us": pct(np.array(delivery) * 1e6),
             "probe_commands": sum(1 for t in probed if t.first_frame),
             "processes": len(pids), "rss_kb": rss, "rss_growth_kb": rss[-1][1] - rss[1][1] if len(rss) > 1 else 0,
             "frames": len(frames), "frame_rate_hz": len(frames) / wall}
