@@ -25,7 +25,8 @@ def run(cmd, **kw):
 # The walker's defaults (walker.launch): the handle stage in FtDriver's thread, ft/handle at ft_handle_rate.
 DEFAULT = "driver_100"
 COLUMNS = (("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
-           ("driver_100", "driver stage, 100 Hz"), ("driver_100_standalone", "driver stage, 100 Hz, standalone"))
+           ("driver_100", "driver stage, 100 Hz"), ("driver_100_phase", "driver stage, 100 Hz, phase-locked tick"),
+           ("driver_100_standalone", "driver stage, 100 Hz, standalone"))
 
 
 def engine_runs(engine, n=5):
@@ -105,7 +106,8 @@ def main():
     row("1B. RDT packet -> 0x111 frame written [µs] p50 / p99 / max", cells("path_b_us", "%.0f / %.0f / %.0f", True), "", "")
     age = new["command_age_us"]
     row("3. command age at each 0x111 frame [µs] p50 / p99 / max", cells("command_age_us", "%.0f / %.0f / %.0f", True),
-        "p99 ≤ 21,000 µs", ok(age["p99"] <= 21000))
+        "p99 ≤ 21,000 µs (phase-locked: %s)" % ok(s["driver_100_phase"]["command_age_us"]["p99"] <= 21000),
+        ok(age["p99"] <= 21000))
     row("2. CPU of the stack at 1 kHz F/T, 30 Hz skeleton, 50 Hz CAN [%% of one core], %.0f s" % seconds,
         ["%.1f" % s[n]["cpu_percent"] for n, _ in COLUMNS], "≤ 10 %", ok(new["cpu_percent"] <= 10.0))
     row("2. RSS of the stack: start -> end [MB], growth",
@@ -119,7 +121,7 @@ def main():
     row("F/T driver, highest tested rate with zero loss [Hz]", ["%.0f" % lossless] + blank, "≥ 7000 Hz", ok(lossless >= 7000))
     if twist:
         row("2 Hz wrist twist (1 N m) on an 83 Hz, 0.3 N m vibration and 0.1 N m noise: rms error of what the 50 Hz "
-            "step sees [N m] (core::HandleAverager)", [twist.group(1), twist.group(1), twist.group(2), twist.group(2)],
+            "step sees [N m] (core::HandleAverager)", [twist.group(1), twist.group(1)] + [twist.group(2)] * 3,
             "the mean tracks better than every sample", ok(float(twist.group(2)) < float(twist.group(1))))
     print()
     print("F/T: " + "; ".join(ft_lines))

@@ -10,6 +10,7 @@ ranger_base's process) and is counted with the stack. Each configuration of CONF
 - old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
 - driver: the handle stage in FtDriver's receive thread (walker.launch's default), every sample;
 - driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between;
+- driver_100_phase: the same with ranger_base's send tick locked to the commands' phase (~phase_lock);
 - driver_100 standalone: every nodelet in a process of its own (ranger_base and the simulated base together).
 
 RangerBase publishes base/command_timing (~publish_timing) for every 0x111 frame. A command's stamp is the
@@ -58,6 +59,7 @@ LAUNCH = """<launch>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
   <param name="ranger_base/publish_timing" value="true"/>
+  <param name="ranger_base/phase_lock" value="{phase_lock}"/>
 </launch>"""
 
 
@@ -118,20 +120,23 @@ def graph_pids(launch_pid):
     return out
 
 
-# name -> (every nodelet in its own process, handle stage in FtDriver's thread, ft/handle rate [Hz], 0: every sample)
-CONFIGS = {"old": (False, False, 0.0), "driver": (False, True, 0.0), "driver_100": (False, True, 100.0),
-           "driver_100_standalone": (True, True, 100.0)}
+# name -> (every nodelet in its own process, handle stage in FtDriver's thread, ft/handle rate [Hz] (0: every
+# sample), ranger_base ~phase_lock)
+CONFIGS = {"old": (False, False, 0.0, False), "driver": (False, True, 0.0, False),
+           "driver_100": (False, True, 100.0, False), "driver_100_phase": (False, True, 100.0, True),
+           "driver_100_standalone": (True, True, 100.0, False)}
 PROBE_SECONDS = 15.0
 
 
-def run_config(standalone, in_driver, handle_rate, seconds, log):
+def run_config(standalone, in_driver, handle_rate, phase_lock, seconds, log):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
     with tempfile.NamedTemporaryFile("w", suffix=".launch", delete=False) as f:
         f.write(LAUNCH.format(rdt=free_port(socket.SOCK_DGRAM), http=free_port(),
                               standalone="true" if standalone else "false", handle_rate=handle_rate,
-                              in_driver="true" if in_driver else "false"))
+                              in_driver="true" if in_driver else "false",
+                              phase_lock="true" if phase_lock else "false"))
         launch_file = f.name
     proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
                             stderr=subprocess.STDOUT, start_new_session=True)

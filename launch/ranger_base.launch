@@ -8,7 +8,7 @@
   <arg name="spin_bytes" default="angular" doc="angular (bytes 2-3) or lateral (bytes 4-5, wheel speed)"/>
   <arg name="publish_tf" default="false"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-99) of the receive thread; 0: normal scheduling"/>
-  <arg name="phase_lock" default="true" doc="true: each 0x111 goes out send_delay after a command's expected arrival (the tick follows the commands' phase); false: a free-running tick"/>
+  <arg name="phase_lock" default="false" doc="true: each 0x111 goes out send_delay after a command's expected arrival (the tick follows the commands' phase); false (default): a free-running 50 Hz tick"/>
   <arg name="send_delay" default="0.003" doc="[s] 0 to half a period: how long after a command's expected arrival its frame goes out"/>
   <node pkg="nodelet" type="nodelet" name="ranger_base" args="load fuzzy_walker/RangerBase $(arg manager)" output="screen">
     <remap from="base/cmd" to="$(arg cmd_topic)"/>

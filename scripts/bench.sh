@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Performance of the whole stack (issue 9), one table: latency (one manager vs standalone processes), CPU
-# and RSS over FW_BENCH_SECONDS (default 60) at nominal rates, fuzzy engine vs fuzzylite, F/T lossless rate,
-# command age at the base. About 4 minutes. Needs scripts/setup.sh first.
+# Performance of the whole stack, one table with every target and its verdict: the old and the new F/T path
+# side by side (processing latency, end-to-end latency, command age, CPU, RSS over FW_BENCH_SECONDS, default
+# 60, at nominal rates), fuzzy engine vs fuzzylite (median of 5 runs), F/T lossless rate. About 11 minutes.
+# Needs scripts/setup.sh first.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 "$here/scripts/build.sh" all tests >/dev/null  # the core test binary prints the F/T averaging figure

@@ -60,7 +60,9 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("require_mode_feedback", cfg_.require_mode_feedback, true);
     pnh.param("rate", rate_, 50.0);
     pnh.param("reconnect_period", reconnect_period_, 1.0);
-    pnh.param("phase_lock", phase_lock_, true);
+    // Off by default: with the rearmed timer, clock_step.test (the wall clock set back under libfaketime) saw the
+    // tick stall in some runs on a loaded machine, and the tick carries the base's command watchdog.
+    pnh.param("phase_lock", phase_lock_, false);
     pnh.param("send_delay", send_delay_, 0.003);
     pnh.param("publish_tf", publish_tf_, false);
     pnh.param("realtime_priority", realtime_priority_, 0);  // SCHED_FIFO of the receive thread; 0: normal
@@ -193,7 +195,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   void tick(double lateness) {
     const double t = now();
     driver_->tick(t);
-    {
+    if (phase_lock_) {
       // the next frame from this tick's scheduled instant (a late tick does not push the stream back)
       std::lock_guard<std::mutex> lock(timing_mutex_);
       const double at = guardNow(), scheduled = at - lateness;
@@ -298,7 +300,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   std::unique_ptr<io::RangerDriver> driver_;
   std::string link_name_, odom_frame_, base_frame_;
   double rate_{50.0}, reconnect_period_{1.0};
-  bool phase_lock_{true};
+  bool phase_lock_{false};
   double send_delay_{0.003};  // [s] after a command's expected arrival
   core::SendPhase phase_{0.02, 0.003};
   bool publish_tf_{false};
