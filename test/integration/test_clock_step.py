@@ -141,7 +141,9 @@ class ClockStep(unittest.TestCase):
         self.stop_then_step(lambda: unload(name="/safety_supervisor"), 0.1)
         with safe.lock:
             last = safe.items[-1][0]
-        zero, deadline = [], time.monotonic() + 2.0  # polled: this process may itself be slow to receive them
+        # polled for up to 6 s: this process may itself be slow to receive them (a run here got 3.5 s of
+        # sim/base_rx at once, 144 ms after the last cmd/safe); the reaction is judged below on the arrivals
+        zero, deadline = [], time.monotonic() + 6.0
         while not zero and time.monotonic() < deadline:
             rospy.sleep(0.05)
             with frames.lock:
