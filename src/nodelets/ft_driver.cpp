@@ -26,6 +26,7 @@
 #include "fuzzy_walker/io/netft_calibration.h"
 #include "fuzzy_walker/io/rdt_client.h"
 #include "fuzzy_walker/io/realtime.h"
+#include "fuzzy_walker/ros/conversions.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 #include "fuzzy_walker/ros/handle_stage.h"
 
@@ -200,17 +201,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
     }
     if (stage_) stage_->process(v, stamp, frame_id_);
     // FtInput subscribes when it does the handle stage; otherwise ft/raw is for tools and recordings only
-    if (pub_.getNumSubscribers() == 0) return;
-    geometry_msgs::WrenchStamped::Ptr m(new geometry_msgs::WrenchStamped);
-    m->header.stamp = stamp;
-    m->header.frame_id = frame_id_;
-    m->wrench.force.x = v[0];
-    m->wrench.force.y = v[1];
-    m->wrench.force.z = v[2];
-    m->wrench.torque.x = v[3];
-    m->wrench.torque.y = v[4];
-    m->wrench.torque.z = v[5];
-    pub_.publish(geometry_msgs::WrenchStamped::ConstPtr(m));
+    if (pub_.getNumSubscribers() > 0) pub_.publish(wrenchMsg(v, stamp, frame_id_));
   }
 
   bool tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fuzzy_walker/HandleInput.h"
+#include "fuzzy_walker/ros/conversions.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 #include "fuzzy_walker/ros/working_side.h"
 
@@ -110,18 +111,7 @@ void HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, cons
     ROS_WARN_THROTTLE(1.0, "ft_input: dropped %lu wrench samples with NaN/Inf", rejected_);
     return;
   }
-  if (wrench_pub_.getNumSubscribers() > 0) {  // lazy: nobody reads it on the control path
-    geometry_msgs::WrenchStamped::Ptr out(new geometry_msgs::WrenchStamped);
-    out->header.stamp = stamp;
-    out->header.frame_id = frame;
-    out->wrench.force.x = tared[0];
-    out->wrench.force.y = tared[1];
-    out->wrench.force.z = tared[2];
-    out->wrench.torque.x = tared[3];
-    out->wrench.torque.y = tared[4];
-    out->wrench.torque.z = tared[5];
-    wrench_pub_.publish(geometry_msgs::WrenchStamped::ConstPtr(out));
-  }
+  if (wrench_pub_.getNumSubscribers() > 0) wrench_pub_.publish(wrenchMsg(tared, stamp, frame));  // lazy: not on the control path
   if (!geometry) return;
   // Decimated: the mean of the samples since the last output, stamped with the newest of them (so a command's
   // stamp still says how old its newest data is); the window is judged on those stamps.

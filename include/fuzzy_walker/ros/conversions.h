@@ -2,9 +2,11 @@
 // Glue between ROS messages / reconfigure configs and the ROS-free core.
 #include <fuzzy_walker/HandleInput.h>
 #include <fuzzy_walker/Skeleton.h>
+#include <geometry_msgs/WrenchStamped.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "fuzzy_walker/core/body18.h"
 #include "fuzzy_walker/core/contact.h"
@@ -12,8 +14,24 @@
 #include "fuzzy_walker/core/safety.h"
 #include "fuzzy_walker/core/user_profile.h"
 #include "fuzzy_walker/core/walker_controller.h"
+#include "fuzzy_walker/core/wrench_tare.h"
 
 namespace fuzzy_walker {
+
+/// A wrench message from the core's [Fx Fy Fz Tx Ty Tz] (N, N m): ft/raw of the driver, ft/wrench of the stage.
+inline geometry_msgs::WrenchStamped::ConstPtr wrenchMsg(const core::Wrench6& w, const ros::Time& stamp,
+                                                        const std::string& frame) {
+  geometry_msgs::WrenchStamped::Ptr m(new geometry_msgs::WrenchStamped);
+  m->header.stamp = stamp;
+  m->header.frame_id = frame;
+  m->wrench.force.x = w[0];
+  m->wrench.force.y = w[1];
+  m->wrench.force.z = w[2];
+  m->wrench.torque.x = w[3];
+  m->wrench.torque.y = w[4];
+  m->wrench.torque.z = w[5];
+  return m;
+}
 
 /// HandleInput's contact as the core's; a value that is none of the CONTACT_* constants is doubt.
 inline core::Contact contactOf(const HandleInput& h) {
