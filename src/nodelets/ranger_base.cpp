@@ -60,8 +60,9 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("require_mode_feedback", cfg_.require_mode_feedback, true);
     pnh.param("rate", rate_, 50.0);
     pnh.param("reconnect_period", reconnect_period_, 1.0);
-    // Off by default: with the rearmed timer, clock_step.test (the wall clock set back under libfaketime) saw the
-    // tick stall in some runs on a loaded machine, and the tick carries the base's command watchdog.
+    // Off by default: while it was on (the timer re-armed every tick), clock_step.test (the wall clock set back
+    // under libfaketime) failed once on the base's zero frames, not yet told apart from that test's own lag; the
+    // tick carries the base's command watchdog (doc/can.md).
     pnh.param("phase_lock", phase_lock_, false);
     pnh.param("send_delay", send_delay_, 0.003);
     pnh.param("publish_tf", publish_tf_, false);
@@ -110,8 +111,9 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     cmd_sub_ = nh.subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     running_ = true;
     rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
-    // The send tick's phase follows the commands' (core::SendPhase): each 0x111 goes out send_delay after a
-    // command is expected, instead of 0-20 ms after it at random. The interval stays within 10 % of the period.
+    // With ~phase_lock the send tick's phase follows the commands' (core::SendPhase): each 0x111 goes out
+    // send_delay after a command is expected, instead of 0-20 ms after it at random, every interval within 10 % of
+    // the period. Without it the SendPhase is disabled and the timer is never re-armed.
     phase_ = core::SendPhase(1.0 / rate_, phase_lock_ ? send_delay_ : -1.0);
     // the base watchdog stays strict: a late tick counts its lateness (the base is the last line)
     timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
