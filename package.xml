@@ -57,6 +57,8 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>   <!-- pose_detector: cv_bridge's Python side and MediaPipe need cv2 -->
+  <!-- mediapipe has no rosdep key: scripts/setup.sh installs it from PyPI into the project's venv -->
 
   <!-- tests and benchmarks. Without a rosdep key, installed by scripts/setup.sh: scikit-fuzzy, vermin (PyPI,
        into the project's venv), fuzzylite's CLI and libfuzzylite-dev (GPL-3: the benchmark binary only, never
@@ -71,6 +73,7 @@
   <test_depend>can-utils</test_depend>
   <test_depend>xvfb</test_depend>
   <test_depend>imagemagick</test_depend>
+  <test_depend>python3-skimage</test_depend>  <!-- skimage.data.astronaut(): the pose detector's test photograph -->
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -6,7 +6,10 @@
        F/T:    FtDriver reads the ATI Axia80 over RDT at ft_address (ft_source:=external: another node
                publishes ft/raw and ft/healthy instead).
        Camera: camera:=zed starts the ZED ROS wrapper v3.x with body tracking and ZedBodyInput on its objects
-               topic; camera:=external takes body/skeleton_raw from any other source; camera:=none runs
+               topic; camera:=rgbd runs MediaPipe Pose (pose_detector) on camera_image and KeypointDepthInput
+               with camera_depth and camera_info (any RGB-D driver, e.g. realsense2_camera, started by the
+               lab); camera:=webcam runs pose_detector on camera_image alone, with MediaPipe's 3D world
+               landmarks; camera:=external takes body/skeleton_raw from any other source; camera:=none runs
                without vision, so the safety supervisor's degraded mode (straight and slow) applies from the
                start.
        Base:   RangerBase on can_device (SocketCAN). base_interface:=inproc puts it on an in-process CAN wire
@@ -21,8 +24,15 @@
   <arg name="profile" default="$(find fuzzy_walker)/config/users/user$(arg user).yaml" doc="the participant's profile"/>
   <arg name="side" default="" doc="override the profile's working arm (right or left); empty: the profile's side"/>
   <arg name="controller" default="fuzzy" doc="steering law at start: fuzzy or admittance (switchable live)"/>
-  <arg name="camera" default="zed" doc="zed, external or none"/>
+  <arg name="camera" default="zed" doc="zed, rgbd, webcam, external or none"/>
   <arg name="camera_name" default="zed2i" doc="the camera's name, as in the walker file (camera.name)"/>
+  <arg name="camera_image" default="/camera/color/image_raw" doc="camera:=rgbd/webcam: the colour image (realsense2_camera's by default)"/>
+  <arg name="camera_depth" default="/camera/aligned_depth_to_color/image_raw" doc="camera:=rgbd: depth aligned to camera_image, 16UC1 [mm] or 32FC1 [m]"/>
+  <arg name="camera_info" default="/camera/color/camera_info" doc="camera:=rgbd: CameraInfo of camera_image"/>
+  <arg name="camera_root_frame" default="" doc="camera:=rgbd/webcam: the camera driver's root frame (x forward, z up, e.g. realsense2_camera's camera_link), put at the walker file's camera mount (camera_name_base_link) by a static transform; empty: the lab's tf provides it"/>
+  <arg name="webcam_frame" default="$(arg camera_name)_left_camera_optical_frame" doc="camera:=webcam: the optical frame of the skeleton (default: the walker file's camera mount)"/>
+  <arg name="pose_python" default="python3" doc="camera:=rgbd/webcam: the interpreter with mediapipe (scripts/setup.sh's venv)"/>
+  <arg name="pose_world_distance" default="1.0" doc="[m] camera:=webcam: the hips' assumed distance from the camera (abduction does not depend on it)"/>
   <arg name="zed_wrapper" default="true" doc="camera:=zed: start the ZED ROS wrapper here (false: it runs elsewhere)"/>
   <arg name="zed_body_model" default="2" doc="ZED object_detection/model: 2 HUMAN_BODY_FAST, 3 HUMAN_BODY_ACCURATE, 5 HUMAN_BODY_MEDIUM"/>
   <arg name="ft_source" default="driver" doc="driver (FtDriver on the Axia80) or external"/>
@@ -105,6 +115,20 @@
         args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/ZedBodyInput' + ('' if standalone else ' ' + manager))" output="screen">
     <remap from="zed/objects" to="$(arg camera_name)/zed_node/obj_det/objects"/>
     <param name="base_frame" value="$(arg base_frame)"/>
+  </node>
+  <node if="$(eval camera in ('rgbd', 'webcam') and camera_root_frame != '')" pkg="tf2_ros" type="static_transform_publisher"
+        name="camera_mount_tf" args="0 0 0 0 0 0 $(arg camera_name)_base_link $(arg camera_root_frame)"/>
+  <include if="$(eval camera in ('rgbd', 'webcam'))" file="$(find fuzzy_walker)/launch/pose_detector.launch">
+    <arg name="mode" value="$(eval 'keypoints' if camera == 'rgbd' else 'world')"/>
+    <arg name="image" value="$(arg camera_image)"/>
+    <arg name="python" value="$(arg pose_python)"/>
+    <arg name="world_distance" value="$(arg pose_world_distance)"/>
+    <arg name="frame_id" value="$(eval webcam_frame if camera == 'webcam' else '')"/>
+  </include>
+  <node if="$(eval camera == 'rgbd')" pkg="nodelet" type="nodelet" name="keypoint_depth_input"
+        args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/KeypointDepthInput' + ('' if standalone else ' ' + manager))" output="screen">
+    <remap from="camera/depth" to="$(arg camera_depth)"/>
+    <remap from="camera/camera_info" to="$(arg camera_info)"/>
   </node>
   <include if="$(eval camera != 'none')" file="$(find fuzzy_walker)/launch/keypoint_input.launch">
     <arg name="manager" value="$(arg manager)"/>

@@ -41,14 +41,16 @@ if [ "$os_id" = debian ] && [ "$os_version" = 12 ]; then
     ros-std-srvs ros-nav-msgs ros-sensor-msgs ros-geometry-msgs ros-visualization-msgs ros-diagnostic-msgs
     python3-diagnostic-msgs python3-nav-msgs python3-sensor-msgs python3-std-srvs python3-visualization-msgs
     librosbag-dev python3-rosbag rosbash rviz librviz-dev libcurl4-openssl-dev libtinyxml2-dev
+    python3-opencv python3-cv-bridge   # pose_detector (MediaPipe takes its images through cv_bridge and cv2)
     ros-robot-state-publisher libdiagnostic-aggregator-dev libdiagnostic-aggregator-tools liburdfdom-tools
     # tests and benchmarks
     googletest libgtest-dev librostest-dev python3-rostest python3-pytest python3-numpy python3-scipy
-    python3-matplotlib python3-yaml python3-rosgraph-msgs libbenchmark-dev can-utils xvfb imagemagick
+    python3-matplotlib python3-yaml python3-rosgraph-msgs libbenchmark-dev can-utils xvfb imagemagick python3-skimage
     "${common_apt[@]}"
   )
   use_rosdep=0
   venv_pip=('scikit-fuzzy==0.5.0' 'vermin==1.9.2' 'xacro==2.1.1')  # Debian packages no xacro
+  mediapipe_pip=('mediapipe==0.10.21' 'protobuf>=4.25.3,<5')
 elif [ "$os_id" = ubuntu ] && [ "$os_version" = 20.04 ]; then
   if [ ! -f "$noetic_dir/setup.bash" ]; then
     echo "setup: Ubuntu 20.04 without ROS Noetic ($noetic_dir/setup.bash is missing): install ros-noetic-ros-base" \
@@ -60,17 +62,22 @@ elif [ "$os_id" = ubuntu ] && [ "$os_version" = 20.04 ]; then
   apt_packages=(python3-rosdep build-essential "${common_apt[@]}")
   use_rosdep=1
   venv_pip=('scikit-fuzzy==0.5.0' 'vermin==1.9.2')  # xacro comes from rosdep (ros-noetic-xacro)
+  # Python 3.8: 0.10.11 is the last MediaPipe with cp38 wheels (it ships the same two pose models)
+  mediapipe_pip=('mediapipe==0.10.11' 'protobuf>=3.11,<4')
 else
   echo "setup: unsupported system '$os_id $os_version' (from $os_release): Debian 12, or Ubuntu 20.04 with" \
        "ROS Noetic. Elsewhere install package.xml's dependencies by hand (rosdep install --from-paths)." >&2
   exit 2
 fi
 
+mediapipe_deps=('absl-py==2.1.0' 'attrs>=19.1.0' 'flatbuffers>=2.0')
+
 if [ "$plan" = 1 ]; then
   echo "branch: $branch"
   echo "apt: ${apt_packages[*]}"
   [ "$use_rosdep" = 1 ] && echo "rosdep: rosdep install --from-paths $here --ignore-src -y --rosdistro noetic"
   echo "pip: ${venv_pip[*]}"
+  echo "pip --no-deps: ${mediapipe_pip[*]} ${mediapipe_deps[*]}"
   echo "kernel: $kernel_meta"
   exit 0
 fi
@@ -93,6 +100,10 @@ fi
 # The project's own Python environment: the system interpreter and its ROS packages, plus what the system lacks.
 [ -x "$venv/bin/python" ] || { mkdir -p "$state" && /usr/bin/python3 -m venv --system-site-packages "$venv"; }
 "$venv/bin/pip" install --quiet --disable-pip-version-check "${venv_pip[@]}"
+# MediaPipe for pose_detector, without its declared dependencies: those pull jax, jaxlib, sentencepiece,
+# sounddevice (other MediaPipe tasks) and opencv-contrib-python, which would shadow the system cv2 that cv_bridge
+# is built against. Pose needs only these, with the system's numpy and cv2.
+"$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps "${mediapipe_pip[@]}" "${mediapipe_deps[@]}"
 
 # A stock kernel with can, can-raw, can-dev and vcan for the CAN test VM (this host's kernel may have no
 # AF_CAN): the metapackage's image and module packages, downloaded and unpacked, never installed.

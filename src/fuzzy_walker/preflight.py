@@ -1,7 +1,7 @@
 """Is the walker ready? Checks the running graph (walker.launch) and prints one PASS/FAIL line per item, with the
 measured value, the expected one and, on a FAIL, what to do about it.
 
-  rosrun fuzzy_walker preflight [--duration 3] [--ft-rate HZ] [--camera zed|external|none]
+  rosrun fuzzy_walker preflight [--duration 3] [--ft-rate HZ] [--camera zed|rgbd|webcam|external|none]
 
 Items: the F/T driver (record rate, status word, losses), the tare with no hand on the handle, the skeletons
 (rate, the working side's shoulder, elbow and hip), the base (CAN command mode, vehicle state, error code,
@@ -186,7 +186,7 @@ def main(argv=None):
     ap.add_argument("--duration", type=float, default=3.0, help="listening time [s] (default 3)")
     ap.add_argument("--ft-rate", type=float, default=None,
                     help="expected F/T record rate [Hz] (default: walker/ft_sensor/rdt_rate from the walker file)")
-    ap.add_argument("--camera", choices=("zed", "external", "none"), default=None,
+    ap.add_argument("--camera", choices=("zed", "rgbd", "webcam", "external", "none"), default=None,
                     help="the camera mode walker.launch runs (default: walker/camera_mode)")
     ap.add_argument("--min-battery", type=float, default=20.0, help="[%%] (default 20)")
     a = ap.parse_args(argv)

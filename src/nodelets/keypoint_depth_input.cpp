@@ -70,6 +70,14 @@ class KeypointDepthInputNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(1.0, "keypoint_depth_input: %s", e.what());
       return;
     }
+    // the keypoints are pixels of the image CameraInfo describes; a depth image of another size is not aligned
+    // to it, and looking its pixels up would place joints at some other point's depth
+    if (info->width != 0 && info->height != 0 &&
+        (static_cast<uint32_t>(depth.cols) != info->width || static_cast<uint32_t>(depth.rows) != info->height)) {
+      NODELET_WARN_THROTTLE(1.0, "keypoint_depth_input: depth image %dx%d is not the %ux%u of camera_info: not aligned "
+                            "to the keypoints' image; skeleton dropped", depth.cols, depth.rows, info->width, info->height);
+      return;
+    }
     // undistorted pixel coordinates (P = K keeps them in pixels) for the deprojection; the depth lookup uses
     // the raw pixel, since the aligned depth image shares the raw image's grid
     std::vector<cv::Point2f> raw(core::BODY18_COUNT), undistorted;
@@ -95,7 +103,7 @@ class KeypointDepthInputNodelet : public nodelet::Nodelet {
                                                     depth_half_, depth_min_valid_, max_depth_)
                                 : std::numeric_limits<double>::quiet_NaN();
       if (!std::isfinite(z)) {
-        o.position.x = o.position.y = o.position.z = std::numeric_limits<double>::quiet_NaN();
+        o.position.x = o.position.y = o.position.z = 0.0;  // not found: valid = false says so; no NaN to trip over
         o.valid = false;
         continue;
       }

@@ -27,6 +27,8 @@ def test_debian12_installs_debians_own_ros(tmp_path):
     assert all(k in apt for k in DEBIAN_ROS)
     assert "rosdep" not in p
     assert "xacro==2.1.1" in p["pip"].split()  # Debian packages no xacro
+    assert "mediapipe==0.10.21" in p["pip --no-deps"].split()  # Python 3.11's wheel, with the pose models
+    assert {"python3-opencv", "python3-cv-bridge", "python3-skimage"} <= set(apt)
     assert p["kernel"] == "linux-image-amd64"
 
 
@@ -42,6 +44,7 @@ def test_ubuntu2004_with_noetic_uses_rosdep_and_apt_only_for_what_has_no_key(tmp
         assert needed in apt
     assert p["rosdep"].startswith("rosdep install --from-paths " + ROOT) and "--ignore-src" in p["rosdep"]
     assert "xacro" not in p["pip"]  # from rosdep there (ros-noetic-xacro)
+    assert "mediapipe==0.10.11" in p["pip --no-deps"].split()  # the last wheel for Noetic's Python 3.8
     assert p["kernel"] == "linux-image-generic"
 
 
