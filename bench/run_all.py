@@ -5,7 +5,8 @@
   end-to-end paths, command age, CPU, RSS), and the new one in standalone processes;
 - bench_fuzzy_engine (Google Benchmark): fuzzy_walker's engine beside fuzzylite, the median of 5 runs;
 - bench/ft_rate.py: the F/T driver's highest tested rate with zero loss;
-- the core test's 2 Hz twist: what the controller sees, every sample against the 100 Hz mean.
+- the core test's 2 Hz twist: what the controller sees, every sample against the 100 Hz mean;
+- bench/pose_bench.py: pose_detector's milliseconds per frame, and its webcam mode's abduction beside the rgbd one.
 """
 import json
 import os
@@ -72,6 +73,12 @@ def main():
             ft_lines.append("%s Hz sent, %s received, %s lost" % (m.group(1), m.group(2), m.group(3)))
             if int(m.group(3)) == 0 and int(m.group(4)) == 0:
                 lossless = max(lossless, float(m.group(1)))
+    # pose_detector's MediaPipe cost and geometry, in the venv that has mediapipe
+    r = run([os.environ.get("FW_BENCH_PYTHON", sys.executable), os.path.join(HERE, "pose_bench.py")])
+    if r.returncode != 0:
+        print(r.stdout[-2000:], r.stderr[-2000:])
+        return 1
+    pose = json.loads(r.stdout)
     r = run([os.environ["FW_BENCH_CORE_TEST"], "--gtest_filter=HandleAverager.TracksATwoHertzTwist*"])
     twist = re.search(r"every sample ([0-9.]+), 100 Hz mean ([0-9.]+), 50 Hz mean ([0-9.]+)", r.stdout)
 
@@ -123,6 +130,20 @@ def main():
         row("2 Hz wrist twist (1 N m) on an 83 Hz, 0.3 N m vibration and 0.1 N m noise: rms error of what the 50 Hz "
             "step sees [N m] (core::HandleAverager)", [twist.group(1), twist.group(1)] + [twist.group(2)] * 3,
             "the mean tracks better than every sample", ok(float(twist.group(2)) < float(twist.group(1))))
+    for t in pose["timing"]:
+        node = t["mode"].startswith("video")
+        row("5. pose_detector, MediaPipe %s model_complexity %d, %s, %s [ms/frame] median / p90 (n %d)"
+            % (pose["mediapipe"], t["complexity"], t["size"], t["mode"], t["n"]),
+            ["%.1f / %.1f" % (t["median"], t["p90"])] + blank,
+            "≤ 33 ms: keeps up with a 30 Hz camera" if node else "(after the person is lost)",
+            ok(t["p90"] <= 33.3) if node else "")
+    print()
+    print("pose_detector, the two modes on the same photographs (shoulder abduction [deg]; rgbd: 2D keypoints on a "
+          "flat synthetic depth, i.e. the image-plane angle; webcam: MediaPipe's world landmarks):")
+    for m in pose["modes"]:
+        print("  %s, %s arm: rgbd %.1f, webcam %.1f, difference %+.1f (visibility of shoulder, elbow, hip %s)"
+              % (m["photograph"], m["arm"], m["rgbd_deg"], m["world_deg"], m["difference_deg"],
+                 ", ".join("%.2f" % v for v in m["visibility"])))
     print()
     print("F/T: " + "; ".join(ft_lines))
     print("frames: " + ", ".join("%s %d (%.1f Hz, %d processes)" % (n, s[n]["frames"], s[n]["frame_rate_hz"],

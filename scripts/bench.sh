@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Performance of the whole stack, one table with every target and its verdict: the old and the new F/T path
 # side by side (processing latency, end-to-end latency, command age, CPU, RSS over FW_BENCH_SECONDS, default
-# 60, at nominal rates), fuzzy engine vs fuzzylite (median of 5 runs), F/T lossless rate. About 11 minutes.
+# 60, at nominal rates), fuzzy engine vs fuzzylite (median of 5 runs), F/T lossless rate, pose_detector's ms per frame. About 12 minutes.
 # Needs scripts/setup.sh first.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
@@ -10,5 +10,6 @@ use_built_workspace
 export FW_BENCH_ENGINE="$ws/devel/lib/fuzzy_walker/bench_fuzzy_engine"
 export FW_BENCH_CORE_TEST="$ws/devel/lib/fuzzy_walker/fuzzy_walker_core_test"
 export FW_BENCH_LOG="$state/bench.log"
+export FW_BENCH_PYTHON="$venv/bin/python"  # bench/pose_bench.py needs mediapipe
 : > "$FW_BENCH_LOG"
 /usr/bin/python3 "$here/bench/run_all.py"
