@@ -2,11 +2,13 @@
   <!-- walker.launch itself (not a copy) with the hardware replaced at its real interfaces:
        - the Axia80: sim_ft_sensor at the sensor address on loopback, RDT over UDP and its calibration over HTTP;
        - the ZED: recorded-style zed_interfaces/ObjectsStamped on the wrapper's topic (camera:=zed, the wrapper
-         itself off), from the zed_interfaces test fixture;
+         itself off), from the zed_interfaces test fixture; or, for camera:=rgbd/webcam, the test's own images
+         on camera/image, camera/depth and camera/camera_info, in the walker file's camera optical frame;
        - the Ranger: the in-process CAN wire, answered by SimRangerBase.
-       For the hardware-in-the-loop test (hil.test) and the left-arm test (left_arm.test). -->
+       For the hardware-in-the-loop test (hil.test), the left-arm test (left_arm.test) and the MediaPipe tests
+       (pose_rgbd.test, pose_webcam.test). -->
   <arg name="profile" default="$(find fuzzy_walker)/config/users/user5.yaml"/>
-  <arg name="camera" default="zed" doc="zed (the objects fixture) or external (the test publishes body/skeleton_raw)"/>
+  <arg name="camera" default="zed" doc="zed (the objects fixture), rgbd or webcam (the test publishes camera/*), or external (the test publishes body/skeleton_raw)"/>
   <arg name="rdt_port" default="49187"/>
   <arg name="http_port" default="18087"/>
   <arg name="realtime_priority" default="0"/>
@@ -20,6 +22,9 @@
   <include file="$(find fuzzy_walker)/launch/walker.launch">
     <arg name="profile" value="$(arg profile)"/>
     <arg name="camera" value="$(arg camera)"/>
+    <arg name="camera_image" value="camera/image"/>
+    <arg name="camera_depth" value="camera/depth"/>
+    <arg name="camera_info" value="camera/camera_info"/>
     <arg name="zed_wrapper" value="false"/>
     <arg name="ft_address" value="127.0.0.1"/>
     <arg name="ft_port" value="$(arg rdt_port)"/>

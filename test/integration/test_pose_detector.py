@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """pose_detector on a real photograph (skimage.data.astronaut(), 512 x 512) streamed as camera/image at 10 Hz,
-in the graph walker.launch builds for camera:=rgbd (pose_detector -> KeypointDepthInput with a synthetic aligned
-depth image -> KeypointInput -> AbductionEstimator) or camera:=webcam (pose_detector's world landmarks ->
-KeypointInput -> AbductionEstimator); the mode is the test's ~mode.
+through walker.launch (hil.launch) with camera:=rgbd (pose_detector -> KeypointDepthInput with a synthetic
+aligned depth image -> KeypointInput -> AbductionEstimator) or camera:=webcam (pose_detector's world landmarks ->
+KeypointInput -> AbductionEstimator); the mode is the test's ~mode, the images' frame its ~frame (the walker
+file's camera optical frame, which is in the walker's URDF).
 
 Checks: nose, neck and both shoulders found at image positions consistent with the photograph; in rgbd their 3D
 positions on the synthetic depth; joints MediaPipe does not see come out invalid and finite; every output keeps
@@ -25,7 +26,7 @@ from walker_test_util import Collector, settle
 RATE = 10.0          # [Hz] the simulated camera
 DEPTH = 1.5          # [m] the synthetic aligned depth: a flat scene
 FX, FY, CX, CY = 500.0, 510.0, 256.0, 250.0
-NOSE, NECK, R_SHOULDER, L_SHOULDER, R_HIP = 0, 1, 2, 5, 8
+NOSE, NECK, R_SHOULDER, L_SHOULDER = 0, 1, 2, 5
 FOUND = {NOSE: "nose", NECK: "neck", R_SHOULDER: "right shoulder", L_SHOULDER: "left shoulder"}
 # where the photograph has them [px]: (u_min, u_max, v_min, v_max)
 REGIONS = {NOSE: (170, 280, 60, 190), NECK: (170, 260, 200, 300), R_SHOULDER: (40, 190, 180, 320),
@@ -36,6 +37,8 @@ class PoseDetector(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.mode = rospy.get_param("~mode")
+        cls.optical = rospy.get_param("~frame")
+        cls.side = rospy.get_param("profile/side")
         cls.rgb = data.astronaut()
         cls.image_pub = rospy.Publisher("camera/image", Image, queue_size=1)
         cls.depth_pub = rospy.Publisher("camera/depth", Image, queue_size=1)
@@ -57,7 +60,7 @@ class PoseDetector(unittest.TestCase):
     def publish(cls, _event):
         stamp = rospy.Time.now()
         img = Image(height=512, width=512)
-        img.header.stamp, img.header.frame_id = stamp, "test_optical"
+        img.header.stamp, img.header.frame_id = stamp, cls.optical
         if cls.frame == "rgb8":
             img.encoding, img.step, img.data = "rgb8", 512 * 3, cls.rgb.tobytes()
         elif cls.frame == "empty":
@@ -90,7 +93,7 @@ class PoseDetector(unittest.TestCase):
             self.assertTrue(kps)
             for kp in kps:
                 self.assertIn(kp.header.stamp, self.stamps)
-                self.assertEqual(kp.header.frame_id, "test_optical")
+                self.assertEqual(kp.header.frame_id, self.optical)
                 for j, name in FOUND.items():
                     k = kp.keypoints[j]
                     u0, u1, v0, v1 = REGIONS[j]
@@ -100,7 +103,7 @@ class PoseDetector(unittest.TestCase):
                     self.assertTrue(all(math.isfinite(x) for x in (k.u, k.v, k.confidence)))
         for s in skeletons:
             self.assertIn(s.header.stamp, self.stamps)  # the capture stamp, not the processing time
-            self.assertEqual(s.header.frame_id, "test_optical")
+            self.assertEqual(s.header.frame_id, self.optical)
             for j, name in FOUND.items():
                 self.assertTrue(s.keypoints[j].valid, name)
             for k in s.keypoints:
@@ -154,15 +157,17 @@ class PoseDetector(unittest.TestCase):
         self.assertGreaterEqual(len(raws), 0.5 * 3.0 * RATE, "%d skeletons in 3 s at %g Hz" % (len(raws), RATE))
         self.assertGreaterEqual(len(out), len(raws) - 2)
         for a in out:
-            self.assertEqual(a.side, "right")
+            self.assertEqual(a.side, self.side)
             self.assertFalse(math.isnan(a.angle_raw_deg) or math.isnan(a.angle_deg))
-        # valid exactly when the right hip made it through (the photograph shows it only in part)
+        # valid only when the working side's hip and elbow made it through (the photograph shows her hips only
+        # in part)
+        hip, elbow = (8, 3) if self.side == "right" else (11, 6)
         by_stamp = {s.header.stamp: s for s in raws}
         for a in out:
             s = by_stamp.get(a.header.stamp)
             if s is not None and a.valid:
-                self.assertTrue(s.keypoints[R_HIP].valid and s.keypoints[3].valid)
-            if s is not None and not s.keypoints[R_HIP].valid:
+                self.assertTrue(s.keypoints[hip].valid and s.keypoints[elbow].valid)
+            if s is not None and not s.keypoints[hip].valid:
                 self.assertFalse(a.valid)
 
     def bad_input(self, frame, depth_size, warning):
