@@ -1,5 +1,7 @@
 // rviz markers: the skeleton, the abduction arc and value, the handle wrench, the commanded twist with its
-// turn arc, and the controller state. Built and published only while someone subscribes.
+// turn arc, and the controller state. Built and published only while someone subscribes, and its inputs are
+// subscribed only then: ft/wrench is itself built only for its subscribers, at the F/T rate (1 kHz and more),
+// so an idle viz subscription would cost the walker a message and a callback per F/T sample.
 #include <geometry_msgs/TwistStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nodelet/nodelet.h>
@@ -55,7 +57,28 @@ class WalkerVizNodelet : public nodelet::Nodelet {
     double rate;
     pnh.param("rate", rate, 10.0);
     if (!(rate > 0.0 && rate <= 100.0)) rate = 10.0;
-    pub_ = nh.advertise<visualization_msgs::MarkerArray>("viz/markers", 2);
+    // the connection callbacks run on this nodelet's queue, like the subscriptions' and the timer's
+    pub_ = nh.advertise<visualization_msgs::MarkerArray>(
+        "viz/markers", 2, [this](const ros::SingleSubscriberPublisher&) { updateInputs(); },
+        [this](const ros::SingleSubscriberPublisher&) { updateInputs(); });
+    timer_ = nh.createTimer(ros::Duration(1.0 / rate), &WalkerVizNodelet::tick, this);
+  }
+
+  // Inputs while viz/markers has a subscriber; none (and nothing kept from before) otherwise.
+  void updateInputs() {
+    const bool wanted = pub_.getNumSubscribers() > 0;
+    if (wanted == !subs_.empty()) return;
+    if (!wanted) {
+      subs_.clear();
+      skeleton_.reset();
+      abduction_.reset();
+      wrench_.reset();
+      cmd_.reset();
+      state_.reset();
+      safety_.reset();
+      return;
+    }
+    ros::NodeHandle& nh = getNodeHandle();
     subs_.push_back(nh.subscribe<Skeleton>("body/skeleton", 2, [this](const Skeleton::ConstPtr& m) { skeleton_ = m; }));
     subs_.push_back(nh.subscribe<Abduction>("intent/abduction", 2, [this](const Abduction::ConstPtr& m) { abduction_ = m; }));
     subs_.push_back(nh.subscribe<geometry_msgs::WrenchStamped>(
@@ -65,7 +88,6 @@ class WalkerVizNodelet : public nodelet::Nodelet {
     subs_.push_back(nh.subscribe<ControllerState>("controller/state", 2,
                                                   [this](const ControllerState::ConstPtr& m) { state_ = m; }));
     subs_.push_back(nh.subscribe<SafetyState>("safety/state", 2, [this](const SafetyState::ConstPtr& m) { safety_ = m; }));
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate), &WalkerVizNodelet::tick, this);
   }
 
   visualization_msgs::Marker marker(const std::string& ns, int type, const std::string& frame) const {
