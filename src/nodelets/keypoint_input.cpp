@@ -33,7 +33,8 @@ class KeypointInputNodelet : public nodelet::Nodelet {
     }
     plausibility_.setLimits(max_jump, reacquire);
     tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
-    tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_);
+    // on this nodelet's own queue: a dedicated listener thread polls its queue every 10 ms, even with no tf
+    tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_, getNodeHandle(), false);
     pub_ = nh.advertise<Skeleton>("body/skeleton", 5);
     sub_ = nh.subscribe("body/skeleton_raw", 5, &KeypointInputNodelet::skeletonCb, this, ros::TransportHints().tcpNoDelay());
   }

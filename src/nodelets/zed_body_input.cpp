@@ -28,7 +28,8 @@ class ZedBodyInputNodelet : public nodelet::Nodelet {
     pnh.param("keep_margin", margin, 0.3);
     selector_ = core::PersonSelector(margin);
     tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
-    tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_);
+    // on this nodelet's own queue: a dedicated listener thread polls its queue every 10 ms, even with no tf
+    tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_, getNodeHandle(), false);
     pub_ = nh.advertise<Skeleton>("body/skeleton_raw", 5);
     sub_ = nh.subscribe("zed/objects", 2, &ZedBodyInputNodelet::objectsCb, this, ros::TransportHints().tcpNoDelay());
   }

@@ -94,6 +94,9 @@ bool HandleStage::haveGeometry(const std::string& sensor_frame) {
   ROS_INFO("ft_input: %s grip at (%.3f, %.3f, %.3f) m in %s", core::sideName(side_), geometry_.grip.x(),
            geometry_.grip.y(), geometry_.grip.z(), sensor_frame.c_str());
   have_geometry_ = true;
+  // nothing more to look up: the listener's thread (a 100 Hz poll) and its /tf subscriptions go
+  tf_listener_.reset();
+  tf_buffer_.reset();
   return true;
 }
 

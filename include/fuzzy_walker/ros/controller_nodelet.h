@@ -37,6 +37,9 @@ class ControllerNodelet : public nodelet::Nodelet {
   double stallSince(double mark) const { return stall_->since(mark); }
   virtual std::string commandTopic() const = 0;
   virtual std::string stateTopic() const = 0;
+  /// True: the controller runs only while its command or state topic has a subscriber (the baseline beside the
+  /// commanding law, which only a recording reads); from rest each time it starts.
+  virtual bool lazy() const { return false; }
 
   void start() {
     ros::NodeHandle& nh = getNodeHandle();
@@ -50,20 +53,49 @@ class ControllerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s: rate must be in [1, 1000] Hz and handle_timeout > 0 s; not starting", getName().c_str());
       return;
     }
-    scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::PerPeriod));
-    // the watchdog timer runs every period, so a gap of two is this process not running (core::StallClock)
-    stall_.reset(new core::StallClock(2.0 / rate_));
-    cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>(commandTopic(), 10);
-    state_pub_ = nh.advertise<ControllerState>(stateTopic(), 10);
+    if (lazy()) {
+      // the connection callbacks run on this nodelet's queue, like the samples' and the ticks'
+      ros::SubscriberStatusCallback changed = [this](const ros::SingleSubscriberPublisher&) { updateActive(); };
+      cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>(commandTopic(), 10, changed, changed);
+      state_pub_ = nh.advertise<ControllerState>(stateTopic(), 10, changed, changed);
+    } else {
+      cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>(commandTopic(), 10);
+      state_pub_ = nh.advertise<ControllerState>(stateTopic(), 10);
+    }
     server_ = std::make_shared<dynamic_reconfigure::Server<Config>>(config_mutex_, getPrivateNodeHandle());
     server_->setCallback([this](Config& c, uint32_t) { reconfigure(c); });
-    handle_sub_ = nh.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
-    timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    if (!lazy()) activate();
     // the Control entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("controller");
     updater_->add("controller", this, &ControllerNodelet::diagnose);
     diag_timer_ = nh.createSteadyTimer(ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->update(); });
+  }
+
+  // From rest: a new scheduler and stall clock, no sample, the laws reset; then the input and the watchdog.
+  void activate() {
+    ros::NodeHandle& nh = getNodeHandle();
+    scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::PerPeriod));
+    // the watchdog timer runs every period, so a gap of two is this process not running (core::StallClock)
+    stall_.reset(new core::StallClock(2.0 / rate_));
+    handle_.reset();
+    controller_.reset();
+    handle_sub_ = nh.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
+    timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    active_ = true;
+  }
+
+  // lazy(): running while someone reads the command or the state
+  void updateActive() {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    const bool wanted = cmd_pub_.getNumSubscribers() + state_pub_.getNumSubscribers() > 0;
+    if (wanted && !active_) {
+      activate();
+    } else if (!wanted && active_) {
+      handle_sub_.shutdown();
+      timer_.stop();
+      active_ = false;
+    }
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& d) {
@@ -74,6 +106,12 @@ class ControllerNodelet : public nodelet::Nodelet {
     last_diag_ = now;
     diag_steps_ = steps_;
     const bool fuzzy = controller_.law() == core::SteeringLaw::Fuzzy;
+    d.add("active", active_);
+    if (!active_) {
+      d.summary(diagnostic_msgs::DiagnosticStatus::OK, "idle: nobody subscribes to " + cmd_pub_.getTopic() + " or " +
+                                                           state_pub_.getTopic());
+      return;
+    }
     if (!guard_.applied()) d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no valid configuration: commanding zero");
     else if (steps_ == 0 || rate < 0.5 * rate_) d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "not stepping at its rate");
     else if (!last_handle_valid_) d.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no handle input: commanding zero");
@@ -181,6 +219,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::shared_ptr<dynamic_reconfigure::Server<Config>> server_;
   core::ReconfigureGuard<Config> guard_{Config::__getDefault__()};
   std::unique_ptr<core::StepScheduler> scheduler_;
+  bool active_{false};
   HandleInput::ConstPtr handle_;
   double handle_received_{0.0};
   std::unique_ptr<core::StallClock> stall_;
