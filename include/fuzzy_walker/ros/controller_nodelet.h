@@ -32,9 +32,11 @@ class ControllerNodelet : public nodelet::Nodelet {
   /// An input's freshness discounts the larger of it and stallSince() the input's mark (freshWithin()).
   virtual void complete(core::ControlInput* /*in*/, double /*now*/, double /*tick_lateness*/) {}
   /// Every callback of the controller calls this at `now` (guard clock); the value is the input's mark.
-  double markCallback(double now) { return stall_->onCallback(now); }
+  /// (An input may arrive before the watchdog exists: the derived class subscribes before start(), and a lazy
+  /// controller has none until its first subscriber; no stall can have happened before it.)
+  double markCallback(double now) { return stall_ ? stall_->onCallback(now) : 0.0; }
   /// How long this controller did not run since an input's mark [s] (core::StallClock).
-  double stallSince(double mark) const { return stall_->since(mark); }
+  double stallSince(double mark) const { return stall_ ? stall_->since(mark) : 0.0; }
   virtual std::string commandTopic() const = 0;
   virtual std::string stateTopic() const = 0;
   /// True: the controller runs only while its command or state topic has a subscriber (the baseline beside the
@@ -74,6 +76,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // From rest: a new scheduler and stall clock, no sample, the laws reset; then the input and the watchdog.
   void activate() {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);  // an input callback may be running
     ros::NodeHandle& nh = getNodeHandle();
     scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::PerPeriod));
     // the watchdog timer runs every period, so a gap of two is this process not running (core::StallClock)
