@@ -52,24 +52,44 @@ def rgb_from_image(msg, bridge):
     return np.ascontiguousarray(rgb)
 
 
+def read_params(get):
+    """The node's parameters through get(name, default) (rospy.get_param): (values, problems). A value of the
+    wrong type, NaN or out of range is a problem naming the parameter, never an exception."""
+    v, problems = {}, []
+
+    def number(name, default, lo, hi, unit=""):
+        raw = get("~" + name, default)
+        try:
+            x = float(raw)
+        except (TypeError, ValueError):
+            x = float("nan")
+        if isinstance(raw, bool) or not lo <= x <= hi:  # NaN fails the comparison too
+            problems.append("~%s must be a number in [%g, %g]%s, not %r" % (name, lo, hi, unit, raw))
+        v[name] = x
+
+    v["mode"] = get("~mode", "keypoints")
+    if v["mode"] not in MODES:
+        problems.append("~mode must be one of %s, not %r" % (", ".join(MODES), v["mode"]))
+    c = get("~model_complexity", 1)
+    if isinstance(c, bool) or not isinstance(c, int):
+        problems.append("~model_complexity must be an integer, not %r" % (c,))
+    v["model_complexity"] = c
+    number("min_visibility", 0.5, 0.0, 1.0)
+    number("min_detection_confidence", 0.5, 0.0, 1.0)
+    number("min_tracking_confidence", 0.5, 0.0, 1.0)
+    number("world_distance", 1.5, 0.3, 5.0, " m")
+    v["frame_id"] = get("~frame_id", "")
+    if not isinstance(v["frame_id"], str):
+        problems.append("~frame_id must be a string, not %r" % (v["frame_id"],))
+    return v, problems
+
+
 class PoseDetector:
     def __init__(self):
-        self.mode = rospy.get_param("~mode", "keypoints")
-        self.complexity = rospy.get_param("~model_complexity", 1)
-        self.min_visibility = float(rospy.get_param("~min_visibility", 0.5))
-        min_detection = float(rospy.get_param("~min_detection_confidence", 0.5))
-        min_tracking = float(rospy.get_param("~min_tracking_confidence", 0.5))
-        self.world_distance = float(rospy.get_param("~world_distance", 1.5))
-        self.frame_id = rospy.get_param("~frame_id", "")
-        problems = []
-        if self.mode not in MODES:
-            problems.append("~mode must be one of %s, not %r" % (", ".join(MODES), self.mode))
-        for name, v in (("min_visibility", self.min_visibility), ("min_detection_confidence", min_detection),
-                        ("min_tracking_confidence", min_tracking)):
-            if not 0.0 <= v <= 1.0:
-                problems.append("~%s must be in [0, 1], not %r" % (name, v))
-        if not (0.3 <= self.world_distance <= 5.0):
-            problems.append("~world_distance must be 0.3-5 m, not %r" % self.world_distance)
+        p, problems = read_params(rospy.get_param)
+        self.mode, self.complexity, self.frame_id = p["mode"], p["model_complexity"], p["frame_id"]
+        self.min_visibility, self.world_distance = p["min_visibility"], p["world_distance"]
+        min_detection, min_tracking = p["min_detection_confidence"], p["min_tracking_confidence"]
         try:
             import mediapipe
         except ImportError as e:
@@ -78,12 +98,13 @@ class PoseDetector:
                             % (sys.executable, e))
         else:
             try:
-                check_model_complexity(os.path.dirname(mediapipe.__file__), self.complexity)
+                if not any(why.startswith("~model_complexity") for why in problems):  # not already refused
+                    check_model_complexity(os.path.dirname(mediapipe.__file__), self.complexity)
             except ModelUnavailable as e:
                 problems.append("~" + str(e))
         if problems:
-            for p in problems:
-                rospy.logfatal("pose_detector: %s", p)
+            for why in problems:
+                rospy.logfatal("pose_detector: %s", why)
             raise SystemExit(2)
 
         from cv_bridge import CvBridge

@@ -11,7 +11,7 @@ from cv_bridge import CvBridge
 from sensor_msgs.msg import Image
 
 from fuzzy_walker import pose
-from fuzzy_walker.pose_detector import ImageRejected, landmark_array, rgb_from_image
+from fuzzy_walker.pose_detector import ImageRejected, landmark_array, read_params, rgb_from_image
 
 
 def landmarks(visibility=0.95):
@@ -157,3 +157,18 @@ def test_mediapipe_finds_the_astronaut():
     assert nose[1] < min(r_sh[1], l_sh[1])
     assert abs(r_sh[0] - l_sh[0]) > 100  # the shoulders are ~190 px apart in this photograph
     assert np.all(np.isfinite(kp))
+
+
+def test_absurd_parameters_are_refused_by_name_never_raised():
+    def getter(values):
+        return lambda name, default: values.get(name.lstrip("~"), default)
+    v, problems = read_params(getter({}))
+    assert problems == [] and v["mode"] == "keypoints" and v["model_complexity"] == 1 and v["world_distance"] == 1.5
+    bad = {"mode": "depth", "model_complexity": "1", "min_visibility": "high", "min_detection_confidence": float("nan"),
+           "min_tracking_confidence": 1.5, "world_distance": True, "frame_id": 3}
+    v, problems = read_params(getter(bad))
+    for name in bad:
+        assert any(p.startswith("~" + name + " ") for p in problems), (name, problems)
+    assert len(problems) == len(bad)
+    assert read_params(getter({"model_complexity": 2.0}))[1] != []  # an integer, not a float that looks like one
+    assert read_params(getter({"world_distance": 0.8, "min_visibility": 0}))[1] == []
