@@ -8,8 +8,8 @@ FtDriver nodelet, a 30 Hz BODY_18 skeleton from this script, and the RangerBase 
 disturb the stack's figures less; the simulated base cannot be niced apart (the in-process CAN wire needs it in
 ranger_base's process) and is counted with the stack. Each configuration of CONFIGS runs in turn:
 - old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
-- driver: the handle stage in FtDriver's receive thread (walker.launch's default), every sample;
-- driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between;
+- driver: the handle stage in FtDriver's receive thread (where walker.launch puts it), every sample;
+- driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default);
 - driver_100_phase: the same with ranger_base's send tick locked to the commands' phase (~phase_lock);
 - driver_100 standalone: every nodelet in a process of its own (ranger_base and the simulated base together).
 
