@@ -124,6 +124,20 @@ bool FuzzyEngine::configure(const FuzzySystem& fis, std::string* error) {
       }
     }
   }
+  // Centre order holds for k < j when d/dy log(g_k / g_j), which is linear in y, is negative at both ends of
+  // the universe; the crossing between the centres solves (y - c_k) / s_k = (c_j - y) / s_j.
+  centre_ordered_ = true;
+  for (int k = 0; k < 5; ++k)
+    for (int j = k + 1; j < 5; ++j) {
+      const GaussianTerm& a = fis.steer[k];
+      const GaussianTerm& b = fis.steer[j];
+      auto slope = [&](double y) { return -(y - a.center) / (a.width * a.width) + (y - b.center) / (b.width * b.width); };
+      if (!(slope(fis.steer_min) < 0.0 && slope(fis.steer_max) < 0.0)) centre_ordered_ = false;
+      const double y = (a.center / a.width + b.center / b.width) / (1.0 / a.width + 1.0 / b.width);
+      const double z = (y - a.center) / a.width;
+      cross_y_[k][j] = y;
+      cross_q_[k][j] = z * z;
+    }
   configured_ = true;
   if (error) error->clear();
   return true;
@@ -205,6 +219,37 @@ void addTail(const GaussianTerm& t, double inv_width, double a, double b, Moment
   m->area += area;
   m->moment += t.center * area - t.width * t.width * (g_b - g_a);
 }
+
+// Integral of min(level, g) and of y min(level, g) over [a, b], for a plateau of half-width `half` widths
+// around the centre (level = exp(-half^2 / 2)). The plateau's two ends share one table lookup.
+void addClipped(const GaussianTerm& t, double inv_width, double level, double half, double a, double b,
+                Moments* m) {
+  const double p_lo = t.center - t.width * half, p_hi = t.center + t.width * half;
+  if (b <= p_lo || a >= p_hi) {  // all on one tail
+    addTail(t, inv_width, a, b, m);
+    return;
+  }
+  const double k = inv_width * M_SQRT1_2;
+  const ErfTable& table = ErfTable::instance();
+  const double w = t.width * std::sqrt(M_PI / 2.0), w2 = t.width * t.width;
+  double erf_p, g_p;  // at the plateau's right end; its left end has -erf_p and the same g_p
+  table.eval(half * M_SQRT1_2, &erf_p, &g_p);
+  if (a < p_lo) {
+    double erf_a, g_a;
+    table.eval((a - t.center) * k, &erf_a, &g_a);
+    const double area = w * (-erf_p - erf_a);
+    m->area += area;
+    m->moment += t.center * area - w2 * (g_p - g_a);
+  }
+  addPlateau(level, std::max(a, p_lo), std::min(b, p_hi), m);
+  if (b > p_hi) {
+    double erf_b, g_b;
+    table.eval((b - t.center) * k, &erf_b, &g_b);
+    const double area = w * (erf_b - erf_p);
+    m->area += area;
+    m->moment += t.center * area - w2 * (g_b - g_p);
+  }
+}
 }  // namespace
 
 // Memberships are exp(-q/2) with q = z^2, and min/max commute with that monotone map, so each steering
@@ -242,6 +287,7 @@ void FuzzyEngine::strengths(double torque, double angle, Result* r, double q_out
 // event is decided by comparing all terms just right of it (in the log domain, so without exp), which also
 // settles ties. Each piece is integrated in closed form, so the centroid has no discretisation error.
 double FuzzyEngine::defuzzify(const double s[5], const double q[5]) const {
+  if (centre_ordered_) return defuzzifyInOrder(s, q);
   const GaussianTerm* t = fis_.steer.data();
   double s_max = 0.0;
   for (int k = 0; k < 5; ++k) s_max = std::max(s_max, s[k]);
@@ -347,6 +393,47 @@ double FuzzyEngine::defuzzify(const double s[5], const double q[5]) const {
   }
   ++fallbacks_;
   return defuzzifyNumeric(s);
+}
+
+// With centre order (see configure), f_k = min(s_k, g_k) and f_j, k < j, swap the lead at most once, from k
+// to j, moving right: so each term leads on one interval, the terms come in centre order, and the interval of
+// k ends at the nearest of its switch points with the terms right of it (and starts at the farthest switch with
+// those left of it). A switch is where the unclipped curves cross if both are below their clip levels there;
+// otherwise it is where the stronger term's rising or falling tail meets the weaker one's level.
+double FuzzyEngine::defuzzifyInOrder(const double s[5], const double q[5]) const {
+  const GaussianTerm* t = fis_.steer.data();
+  double s_max = 0.0;
+  for (int k = 0; k < 5; ++k) s_max = std::max(s_max, s[k]);
+  if (!(s_max > kInactive)) return std::numeric_limits<double>::quiet_NaN();
+  const double floor = std::max(kInactive, 1e-6 * s_max);  // as in the sweep
+  int act[5], n = 0;
+  double half[5], left[5], right[5];
+  for (int k = 0; k < 5; ++k) {
+    if (!(s[k] > floor)) continue;
+    act[n++] = k;
+    half[k] = std::sqrt(q[k]);  // plateau half-width, in widths
+    left[k] = fis_.steer_min;
+    right[k] = fis_.steer_max;
+  }
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      const int k = act[a], j = act[b];
+      double x;
+      if (cross_q_[k][j] >= q[k] && cross_q_[k][j] >= q[j]) x = cross_y_[k][j];  // both tails
+      else if (q[k] >= q[j]) x = t[j].center - t[j].width * half[k];               // j rises to k's level
+      else x = t[k].center + t[k].width * half[j];                                // k falls to j's level
+      right[k] = std::min(right[k], x);
+      left[j] = std::max(left[j], x);
+    }
+  Moments m;
+  for (int a = 0; a < n; ++a) {
+    const int k = act[a];
+    const double lo_y = left[k], hi_y = right[k];
+    if (!(lo_y < hi_y)) continue;  // never leads
+    addClipped(t[k], inv_width_[k], s[k], half[k], lo_y, hi_y, &m);
+  }
+  if (!(m.area > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  return m.moment / m.area;
 }
 
 // Midpoint rule on a fine grid: only reached if the sweep above failed to close, which the tests check never happens.

@@ -65,6 +65,7 @@ TEST(FuzzyEngine, MatchesReferenceForEveryUser) {
     const FuzzySystem f = paperSystem(user);
     FuzzyEngine engine;
     ASSERT_TRUE(engine.configure(f));
+    EXPECT_TRUE(engine.centreOrdered());  // equal steering widths: the direct path is the one tested here
     std::uniform_real_distribution<double> torque(-8.0, 10.0), angle(f.angle[0].center - 3, f.angle[2].center + 3);
     for (int i = 0; i < 60; ++i) {
       const double t = torque(rng), a = angle(rng);
@@ -89,6 +90,60 @@ TEST(FuzzyEngine, UnequalWidthsAndOddShapes) {
       ASSERT_NEAR(engine.centroid(t, a), referenceCentroid(f, t, a), kCentroidTol) << "trial " << trial;
     }
     EXPECT_EQ(engine.fallbackCount(), 0u);
+  }
+}
+
+TEST(FuzzyEngine, CentreOrderDecidedPerPairOverTheUniverse) {
+  // Slightly unequal widths keep the order on +-126 deg/s (direct path, its general crossing formula); a wide
+  // Straight term overtakes its neighbours inside the universe (general sweep). Both against the reference.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> torque(-6, 8), angle(18, 42);
+  const double widths[2][5] = {{11.5, 12.5, 12.0, 12.8, 11.8}, {12.0, 12.0, 40.0, 12.0, 12.0}};
+  for (int c = 0; c < 2; ++c) {
+    FuzzySystem f = paperSystem(5);
+    for (int k = 0; k < 5; ++k) f.steer[k].width = widths[c][k];
+    FuzzyEngine engine;
+    ASSERT_TRUE(engine.configure(f));
+    EXPECT_EQ(engine.centreOrdered(), c == 0);
+    for (int i = 0; i < 80; ++i) {
+      const double t = torque(rng), a = angle(rng);
+      ASSERT_NEAR(engine.centroid(t, a), referenceCentroid(f, t, a), kCentroidTol) << "widths " << c << " t=" << t
+                                                                                   << " a=" << a;
+    }
+    EXPECT_EQ(engine.fallbackCount(), 0u);
+  }
+  // A narrower universe can restore the order a wide term breaks farther out.
+  FuzzySystem f = paperSystem(5);
+  f.steer[2].width = 16.0;  // overtakes Gentle Right at -103 deg/s (and Gentle Left at +103)
+  FuzzyEngine engine;
+  ASSERT_TRUE(engine.configure(f));
+  const bool wide = engine.centreOrdered();
+  f.steer_min = -95.0;
+  f.steer_max = 95.0;
+  f.steer_limit = 90.0;
+  ASSERT_TRUE(engine.configure(f));
+  EXPECT_FALSE(wide);
+  EXPECT_TRUE(engine.centreOrdered());
+}
+
+TEST(FuzzyEngine, EqualStrengthsAndOverlappingPlateaus) {
+  // Two rules firing at the same level give touching or overlapping plateaus; a switch anywhere in the overlap
+  // integrates the same, so the direct path must agree with the reference there too.
+  for (int user = 1; user <= 5; ++user) {
+    const FuzzySystem f = paperSystem(user);
+    FuzzyEngine engine;
+    ASSERT_TRUE(engine.configure(f));
+    // where Low and Middle (and Middle and High) are equally true, and where Negative and Neutral are
+    for (int ai = 0; ai < 2; ++ai)
+      for (int ti = 0; ti < 2; ++ti) {
+        const GaussianTerm &a0 = f.angle[ai], &a1 = f.angle[ai + 1], &t0 = f.torque[ti], &t1 = f.torque[ti + 1];
+        const double a = (a0.center / a0.width + a1.center / a1.width) / (1 / a0.width + 1 / a1.width);
+        const double t = (t0.center / t0.width + t1.center / t1.width) / (1 / t0.width + 1 / t1.width);
+        for (double da : {0.0, 0.3, -0.3})
+          for (double dt : {0.0, 0.2, -0.2})
+            ASSERT_NEAR(engine.centroid(t + dt, a + da), referenceCentroid(f, t + dt, a + da), kCentroidTol)
+                << "user " << user << " t=" << t + dt << " a=" << a + da;
+      }
   }
 }
 

@@ -62,6 +62,10 @@ class FuzzyEngine {
   const FuzzySystem& system() const { return fis_; }
   /// Number of inferences that needed the numeric fallback (the sweep did not close); expected to stay 0.
   unsigned long fallbackCount() const { return fallbacks_; }
+  /// True when every pair of steering terms keeps its order on the output universe (the ratio g_k / g_j of the
+  /// left term to the right one falls monotonically there; always so for equal widths). Then the aggregate is
+  /// each term in turn, in centre order, and the centroid takes the direct path; otherwise the general sweep.
+  bool centreOrdered() const { return centre_ordered_; }
 
   Result infer(double torque_nm, double angle_deg) const;
   /// Centroid only, without the clamp to +-steer_limit (used to compare with other engines).
@@ -73,6 +77,7 @@ class FuzzyEngine {
  private:
   void strengths(double torque, double angle, Result* r, double q[5]) const;
   double defuzzify(const double strength[5], const double q[5]) const;
+  double defuzzifyInOrder(const double strength[5], const double q[5]) const;
   double defuzzifyNumeric(const double strength[5]) const;
 
   bool configured_{false};
@@ -82,6 +87,10 @@ class FuzzyEngine {
   double root_[5][5][2]{};
   bool overtakes_[5][5][2]{};
   double inv_width_[5]{}, inv_torque_width_[3]{}, inv_angle_width_[3]{};  // divisions are slow on the hot path
+  // For centre-ordered terms k < j: where the unclipped g_k and g_j cross between their centres, and there
+  // q = -2 log g (so it compares with the clip levels' q without exp or log).
+  bool centre_ordered_{false};
+  double cross_y_[5][5]{}, cross_q_[5][5]{};
   mutable unsigned long fallbacks_{0};
 };
 
