@@ -41,7 +41,7 @@ endfunction()
 # the Python package fuzzy_walker (src/fuzzy_walker) beside the generated messages; must precede generate_messages()
 catkin_python_setup()
 add_message_files(FILES Keypoint3D.msg Skeleton.msg Keypoint2D.msg Keypoints2D.msg Abduction.msg HandleInput.msg
-  ControllerState.msg SafetyState.msg SimUser.msg CommandTiming.msg CanFrame.msg SampleReceipt.msg)
+  ControllerState.msg SafetyState.msg SimUser.msg CommandTiming.msg CanFrame.msg SampleReceipts.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # must precede catkin_package()
 generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg cfg/Safety.cfg

@@ -19,7 +19,7 @@ simulated sensor plus the smallest loopback delay seen (microseconds). So, per c
 - path A = received by ranger_base - stamp  (RDT packet -> command ready at the CAN output nodelet);
 - path B = first 0x111 frame carrying it written - stamp  (-> CAN frame written);
 - command age = every frame's write time - stamp;
-and, from a probe window after the main one, joined with FtDriver's ft/receipt (the ROS time each sample's
+and, from a probe window after the main one, joined with FtDriver's ft/receipts (the ROS time each sample's
 datagram was read; built only while subscribed, so the main window does not pay for it):
 - processing = received by ranger_base - datagram read by FtDriver  (the stack's own work, without the
   simulator's jitter and the loopback);
@@ -155,7 +155,7 @@ def run_config(standalone, in_driver, handle_rate, phase_lock, seconds, log):
 def measure(proc, seconds):
     import rosgraph
     import rospy
-    from fuzzy_walker.msg import CommandTiming, Keypoint3D, SampleReceipt, Skeleton
+    from fuzzy_walker.msg import CommandTiming, Keypoint3D, SampleReceipts, Skeleton
     from fuzzy_walker.sim.skeleton import body18
 
     t0 = time.monotonic()
@@ -200,13 +200,14 @@ def measure(proc, seconds):
     frames = list(timings)
     # probe window: the datagram times of every sample, to take the stack's own processing apart
     receipts = {}
-    probe = rospy.Subscriber("ft/receipt", SampleReceipt,
-                             lambda m: receipts.__setitem__(m.header.stamp.to_nsec(), m.received.to_sec()),
-                             queue_size=2000, tcp_nodelay=True)
+    probe = rospy.Subscriber("ft/receipts", SampleReceipts,
+                             lambda m: receipts.update((s.to_nsec(), r.to_sec()) for s, r in zip(m.stamps, m.received)),
+                             queue_size=50, tcp_nodelay=True)
     time.sleep(2.0)
     timings.clear()
     time.sleep(PROBE_SECONDS)
     probed = list(timings)
+    time.sleep(1.0)  # the batch holding the window's last commands (out at most 0.5 s later)
     probe.unregister()
     timer.shutdown()
     rospy.signal_shutdown("done")
@@ -227,6 +228,7 @@ def measure(proc, seconds):
             "processing_us": pct(np.array(processing) * 1e6), "base_hop_us": pct(np.array(base_hop) * 1e6),
             "delivery_us": pct(np.array(delivery) * 1e6),
             "probe_commands": sum(1 for t in probed if t.first_frame),
+            "probe_path_a_us": pct(np.array([t.arrival_latency for t in probed if t.first_frame]) * 1e6),
             "processes": len(pids), "rss_kb": rss, "rss_growth_kb": rss[-1][1] - rss[1][1] if len(rss) > 1 else 0,
             "frames": len(frames), "frame_rate_hz": len(frames) / wall}
 

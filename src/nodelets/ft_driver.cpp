@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "fuzzy_walker/SampleReceipt.h"
+#include "fuzzy_walker/SampleReceipts.h"
 #include "fuzzy_walker/core/rdt_protocol.h"
 #include "fuzzy_walker/core/wrench_tare.h"
 #include "fuzzy_walker/io/netft_calibration.h"
@@ -87,7 +87,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
     if (!openSocket()) return;
     pub_ = nh.advertise<geometry_msgs::WrenchStamped>("ft/raw", 200);
     healthy_pub_ = nh.advertise<std_msgs::Bool>("ft/healthy", 2, true);
-    receipt_pub_ = nh.advertise<SampleReceipt>("ft/receipt", 200);
+    receipt_pub_ = nh.advertise<SampleReceipts>("ft/receipts", 20);
     tare_srv_ = nh.advertiseService("ft/sensor_tare", &FtDriverNodelet::tare, this);
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("netft@" + address_);
@@ -192,16 +192,33 @@ class FtDriverNodelet : public nodelet::Nodelet {
     const ros::Time stamp(clock_.stamp(r.ft_sequence, received));
     if (rdt::statusIsError(r.status) || ++decimation_count_ % decimation_ != 0) return;  // never publish suspect data
     ++published_;
-    if (receipt_pub_.getNumSubscribers() > 0) {  // monitoring only: when the stack had this sample
-      SampleReceipt::Ptr rc(new SampleReceipt);
-      rc->header.stamp = stamp;
-      rc->header.frame_id = frame_id_;
-      rc->received = ros::Time(received);
-      receipt_pub_.publish(SampleReceipt::ConstPtr(rc));
-    }
-    if (stage_) stage_->process(v, stamp, frame_id_);
+    const bool handle_out = stage_ && stage_->process(v, stamp, frame_id_);
     // FtInput subscribes when it does the handle stage; otherwise ft/raw is for tools and recordings only
     if (pub_.getNumSubscribers() > 0) pub_.publish(wrenchMsg(v, stamp, frame_id_));
+    // Monitoring only: when the stack had the samples whose stamps a command can carry (with the stage, those
+    // that closed an ft/handle message; without it, every published one). After the control path's publish.
+    if (!handle_out && stage_) return;
+    if (receipt_pub_.getNumSubscribers() > 0) addReceipt(stamp, received, arrived);
+    else receipts_.reset();  // a later subscriber gets no entries from before it came
+  }
+
+  // Batched: one message per kReceiptBatch receipts, or kReceiptAge after the oldest, so a benchmark's probe
+  // wakes its subscriber a few times a second instead of with every pass of the control path.
+  void addReceipt(const ros::Time& stamp, double received, double arrived) {
+    if (!receipts_) {
+      receipts_.reset(new SampleReceipts);
+      receipts_->stamps.reserve(kReceiptBatch);
+      receipts_->received.reserve(kReceiptBatch);
+      receipts_first_ = arrived;
+    }
+    receipts_->stamps.push_back(stamp);
+    receipts_->received.push_back(ros::Time(received));
+    if (receipts_->stamps.size() < kReceiptBatch && arrived - receipts_first_ < kReceiptAge) return;
+    receipts_->header.stamp = stamp;
+    receipts_->header.frame_id = frame_id_;
+    SampleReceipts::ConstPtr out = receipts_;
+    receipts_.reset();
+    receipt_pub_.publish(out);
   }
 
   bool tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
@@ -291,6 +308,10 @@ class FtDriverNodelet : public nodelet::Nodelet {
   bool handle_stage_{false};
   std::unique_ptr<HandleStage> stage_;  // ~handle_stage: the handle quantities in the receive thread
   ros::Publisher pub_, healthy_pub_, receipt_pub_;
+  SampleReceipts::Ptr receipts_;  // the batch being filled (receive thread only)
+  double receipts_first_{0.0};    // [s] monotonic arrival of its oldest entry
+  static constexpr std::size_t kReceiptBatch = 50;
+  static constexpr double kReceiptAge = 0.5;  // [s]
   ros::ServiceServer tare_srv_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::SteadyTimer diag_timer_;

@@ -100,7 +100,7 @@ bool HandleStage::haveGeometry(const std::string& sensor_frame) {
   return true;
 }
 
-void HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame) {
+bool HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame) {
   boost::recursive_mutex::scoped_lock lock(mutex_);
   const bool geometry = haveGeometry(frame);
   core::Wrench6 tared;
@@ -112,14 +112,14 @@ void HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, cons
   if (!model_.update(raw, t, &tared, &h)) {
     ++rejected_;
     ROS_WARN_THROTTLE(1.0, "ft_input: dropped %lu wrench samples with NaN/Inf", rejected_);
-    return;
+    return false;
   }
   if (wrench_pub_.getNumSubscribers() > 0) wrench_pub_.publish(wrenchMsg(tared, stamp, frame));  // lazy: not on the control path
-  if (!geometry) return;
+  if (!geometry) return false;
   // Decimated: the mean of the samples since the last output, stamped with the newest of them (so a command's
   // stamp still says how old its newest data is); the window is judged on those stamps.
   averager_.add(h);
-  if (!gate_.due(t) || !averager_.take(&h)) return;
+  if (!gate_.due(t) || !averager_.take(&h)) return false;
   HandleInput::Ptr m(new HandleInput);
   m->header.stamp = stamp;
   m->header.frame_id = frame;
@@ -130,6 +130,7 @@ void HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, cons
   m->contact = static_cast<uint8_t>(h.contact);
   m->effort = h.effort;
   handle_pub_.publish(HandleInput::ConstPtr(m));
+  return true;
 }
 
 // The bias is the mean of the latest samples, so the call returns at once.

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The handle stage in FtDriver's receive thread: ft/handle at ~handle_rate (100 Hz) on the sensor's sample clock
 with no FtInput nodelet in the graph; the stage keeps its name (its reconfigure server and ft/tare under
-ft_input); ft/raw comes at the sensor's rate once someone subscribes."""
+ft_input); ft/raw comes at the sensor's rate once someone subscribes; ft/receipts, once subscribed, lists exactly
+the samples that closed an ft/handle message, each read after its sample time, in batches."""
 import sys
 import time
 import unittest
@@ -10,7 +11,7 @@ import rosnode
 import rospy
 import rostest
 from dynamic_reconfigure.client import Client
-from fuzzy_walker.msg import HandleInput
+from fuzzy_walker.msg import HandleInput, SampleReceipts
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
@@ -41,6 +42,34 @@ class DriverHandle(unittest.TestCase):
         after = [m for _, m in handle.items]
         self.assertGreater(len(after), 20)
         self.assertLess(abs(after[-1].push_force), 0.5, "the push is not tared away: %.2f N" % after[-1].push_force)
+
+        # ft/receipts once subscribed: one entry per ft/handle message, with that message's stamp, 50 a batch
+        receipts = Collector("ft/receipts", SampleReceipts)
+        self.assertIsNotNone(receipts.wait_for(lambda m: True, 10.0), "no ft/receipts with a subscriber")
+        handle.clear()
+        receipts.clear()
+        time.sleep(3.0)
+        batches = [m for _, m in receipts.items]
+        got = {}
+        for b in batches:
+            self.assertEqual(len(b.stamps), len(b.received))
+            self.assertEqual(b.header.stamp, b.stamps[-1])
+            got.update((s.to_nsec(), r) for s, r in zip(b.stamps, b.received))
+        handle_stamps = [m.header.stamp.to_nsec() for _, m in handle.items]
+        print("ft/receipts: %d batches, %d entries in 3 s; ft/handle %d" % (len(batches), len(got), len(handle_stamps)))
+        self.assertTrue(4 <= len(batches) <= 8, "%d batches in 3 s, not one per 50 handle messages" % len(batches))
+        # where both collectors overlap (the first batch began before the clear, the last one is not yet out):
+        # every ft/handle stamp has its receipt, and every receipt is an ft/handle stamp
+        lo, hi = max(min(got), min(handle_stamps)), min(max(got), max(handle_stamps))
+        inner = set(s for s in handle_stamps if lo <= s <= hi)
+        self.assertGreater(len(inner), 150)
+        self.assertEqual(sorted(inner - set(got)), [], "ft/handle stamps without a receipt")
+        self.assertEqual(sorted(s for s in got if lo <= s <= hi and s not in inner), [],
+                         "receipts for samples that closed no ft/handle message")
+        for s, r in got.items():
+            lag = r.to_sec() - s * 1e-9
+            self.assertTrue(-0.002 < lag < 1.0, "receipt %.6f s after its sample time" % lag)
+        receipts.sub.unregister()
 
         # ft/raw once subscribed: every record
         raw = Collector("ft/raw", WrenchStamped)

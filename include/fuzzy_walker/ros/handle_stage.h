@@ -33,8 +33,9 @@ class HandleStage {
   bool init(ros::NodeHandle& nh, ros::NodeHandle& pnh, std::string* why);
   /// One sample of the raw wrench in the sensor frame `frame`, stamped on the sensor's sample clock. Publishes
   /// ft/wrench (while someone subscribes) and ft/handle (every sample, or at ~handle_rate). Safe to call from
-  /// any one thread while reconfigure and ft/tare run on the callback queue.
-  void process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame);
+  /// any one thread while reconfigure and ft/tare run on the callback queue. True when this sample closed an
+  /// ft/handle message (its stamp is the message's).
+  bool process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame);
 
  private:
   static int axisIndex(const std::string& a);
