@@ -60,9 +60,9 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("require_mode_feedback", cfg_.require_mode_feedback, true);
     pnh.param("rate", rate_, 50.0);
     pnh.param("reconnect_period", reconnect_period_, 1.0);
-    // Off by default: while it was on (the timer re-armed every tick), clock_step.test (the wall clock set back
-    // under libfaketime) failed once on the base's zero frames, not yet told apart from that test's own lag; the
-    // tick carries the base's command watchdog (doc/can.md).
+    // Off by default, the free-running tick being the one every test and trial has run on. (clock_step.test's
+    // rare "no zero frames" failure, first blamed on the lock, was the simulated base's wall-clock timer stalling
+    // across the step; it happened with the lock off too, doc/can.md.)
     pnh.param("phase_lock", phase_lock_, false);
     pnh.param("send_delay", send_delay_, 0.003);
     pnh.param("publish_tf", publish_tf_, false);

@@ -21,6 +21,7 @@
 #include "fuzzy_walker/core/ackermann.h"
 #include "fuzzy_walker/core/ranger_protocol.h"
 #include "fuzzy_walker/io/can_bus.h"
+#include "fuzzy_walker/ros/guard_clock.h"
 
 namespace fuzzy_walker {
 
@@ -44,8 +45,11 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     pose_pub_ = nh.advertise<geometry_msgs::Pose2D>("sim/base_pose", 10);
     rx_pub_ = nh.advertise<CanFrame>("sim/base_rx", 50);  // every frame the host sent, for tests
     fault_sub_ = nh.subscribe("sim/base_fault", 5, &SimRangerBaseNodelet::faultCb, this);
-    // ROS time, so a trial under use_sim_time runs the base at the simulated clock like every other node
-    timer_ = nh.createTimer(ros::Duration(kStep), &SimRangerBaseNodelet::tick, this);
+    // The guard clock: ROS time under use_sim_time, so a trial runs the base at the simulated clock like every
+    // other node; monotonic otherwise, like a real base's own clock. A wall-clock timer here stalled for seconds
+    // when the wall clock was set back (clock_step.test: roscpp's wall timer thread waited out the step), so the
+    // simulated base stopped moving and reporting frames while the stack under test was fine.
+    timer_.start(nh, kStep, [this](double /*lateness*/) { tick(); });
     feedback_timer_ = nh.createSteadyTimer(ros::WallDuration(kPeriod), [this](const ros::SteadyTimerEvent&) { feedback(); });
   }
 
@@ -57,7 +61,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     NODELET_INFO("sim_ranger_base: fault \"%s\"", fault_.c_str());
     if (fault_ == "standby") {
       control_mode_ = core::ranger::CONTROL_STANDBY;
-      rebooting_until_ = ros::Time::now().toSec() + 0.5;
+      rebooting_until_ = guardNow() + 0.5;
     } else if (fault_ == "rc") {
       control_mode_ = core::ranger::CONTROL_RC;
     } else if (fault_ == "none" && control_mode_ == core::ranger::CONTROL_RC) {
@@ -65,14 +69,15 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     }
   }
 
-  void tick(const ros::TimerEvent& e) {
+  void tick() {
     std::lock_guard<std::mutex> lock(mutex_);
-    const double now = ros::Time::now().toSec();
+    const double now = guardNow();
     // integrate over the time that really passed: a simulated clock may deliver two steps in one tick, or (its
     // clock advancing 10 ms at a time) two ticks at one instant, the second of which must not move the base
-    double dt = (e.current_real - e.last_real).toSec();
-    if (e.last_real.isZero() || dt > 0.1) dt = kStep;
+    double dt = now - last_tick_;
+    if (last_tick_ < 0.0 || dt > 0.1) dt = kStep;
     if (!(dt > 0.0)) dt = 0.0;
+    last_tick_ = now;
     core::CanFrame f;
     while (bus_->receive(&f, 0) == io::CanRead::Frame) {
       if (rx_pub_.getNumSubscribers() > 0) {
@@ -127,7 +132,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
 
   void feedback() {
     std::lock_guard<std::mutex> lock(mutex_);
-    const double now = ros::Time::now().toSec();
+    const double now = guardNow();
     const core::MotionState ms = motion();
     const uint8_t vehicle = fault_ == "estop" ? core::ranger::VEHICLE_ESTOP : core::ranger::VEHICLE_NORMAL;
     send({core::ranger::kSystemState, vehicle, control_mode_, 0x00, 0xF0, 0x00, 0x00, 0x00, count_++});
@@ -162,10 +167,11 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   std::string fault_;
   ros::Publisher pose_pub_, rx_pub_;
   ros::Subscriber fault_sub_;
-  ros::Timer timer_;
+  GuardTimer timer_;
   ros::SteadyTimer feedback_timer_;
+  double last_tick_{-1.0};  // [s] guard clock of the previous physics step
   double since_pose_{0.0}, pose_rate_{50.0};
-  std::mutex mutex_;  // the physics (ROS timer), the feedback (steady timer) and the fault callback
+  std::mutex mutex_;  // the physics (guard timer), the feedback (steady timer) and the fault callback
   static constexpr double kStep = 0.005;   // [s] physics and command handling
   static constexpr double kPeriod = 0.02;  // [s] the base's 50 Hz feedback period
 };

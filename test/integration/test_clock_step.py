@@ -148,7 +148,11 @@ class ClockStep(unittest.TestCase):
             rospy.sleep(0.05)
             with frames.lock:
                 zero = [t for t, f in frames.items if t > last and f.id == 0x111 and linear(f) == 0.0]
-        self.assertTrue(zero, "the base kept its last command")
+        with frames.lock:
+            after = [(t - last, linear(f)) for t, f in frames.items if t > last and f.id == 0x111]
+            before = [(t - last, linear(f)) for t, f in frames.items if t <= last and f.id == 0x111][-3:]
+        self.assertTrue(zero, "the base kept its last command: %d 0x111 frames after the last cmd/safe (first: %s; "
+                        "just before it: %s)" % (len(after), after[:5], before))
         print("base: zero 0x111 %.3f s after the last cmd/safe (cmd_timeout 0.1 s, a 20 ms tick)" % (zero[0] - last))
         self.assertLess(zero[0] - last, 0.3)
 
