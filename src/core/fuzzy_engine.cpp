@@ -125,7 +125,7 @@ bool FuzzyEngine::configure(const FuzzySystem& fis, std::string* error) {
     }
   }
   // Centre order holds for k < j when d/dy log(g_k / g_j), which is linear in y, is negative at both ends of
-  // the universe; the crossing between the centres solves (y - c_k) / s_k = (c_j - y) / s_j.
+  // the universe. Their crossing between the centres is root_[k][j][1], where (y - c_k) / s_k = (c_j - y) / s_j.
   centre_ordered_ = true;
   for (int k = 0; k < 5; ++k)
     for (int j = k + 1; j < 5; ++j) {
@@ -133,9 +133,7 @@ bool FuzzyEngine::configure(const FuzzySystem& fis, std::string* error) {
       const GaussianTerm& b = fis.steer[j];
       auto slope = [&](double y) { return -(y - a.center) / (a.width * a.width) + (y - b.center) / (b.width * b.width); };
       if (!(slope(fis.steer_min) < 0.0 && slope(fis.steer_max) < 0.0)) centre_ordered_ = false;
-      const double y = (a.center / a.width + b.center / b.width) / (1.0 / a.width + 1.0 / b.width);
-      const double z = (y - a.center) / a.width;
-      cross_y_[k][j] = y;
+      const double z = (root_[k][j][1] - a.center) / a.width;
       cross_q_[k][j] = z * z;
     }
   configured_ = true;
@@ -208,16 +206,22 @@ void addPlateau(double level, double a, double b, Moments* m) {
   m->moment += level * 0.5 * (b * b - a * a);
 }
 
-// Integral of g(y) = exp(-(y-c)^2 / (2 s^2)) and of y g(y) over [a, b], in closed form.
+// Integral of g(y) = exp(-(y-c)^2 / (2 s^2)) and of y g(y) between two points, from erf and exp(-z^2) at
+// z = (y - c) / (s sqrt 2) there: area = s sqrt(pi/2) (erf_b - erf_a), moment = c area - s^2 (g_b - g_a).
+void addTailBetween(const GaussianTerm& t, double erf_a, double g_a, double erf_b, double g_b, Moments* m) {
+  const double area = t.width * std::sqrt(M_PI / 2.0) * (erf_b - erf_a);
+  m->area += area;
+  m->moment += t.center * area - t.width * t.width * (g_b - g_a);
+}
+
+// The same over [a, b], in closed form.
 void addTail(const GaussianTerm& t, double inv_width, double a, double b, Moments* m) {
   const double k = inv_width * M_SQRT1_2;
   double erf_a, erf_b, g_a, g_b;
   const ErfTable& table = ErfTable::instance();
   table.eval((a - t.center) * k, &erf_a, &g_a);
   table.eval((b - t.center) * k, &erf_b, &g_b);
-  const double area = t.width * std::sqrt(M_PI / 2.0) * (erf_b - erf_a);
-  m->area += area;
-  m->moment += t.center * area - t.width * t.width * (g_b - g_a);
+  addTailBetween(t, erf_a, g_a, erf_b, g_b, m);
 }
 
 // Integral of min(level, g) and of y min(level, g) over [a, b], for a plateau of half-width `half` widths
@@ -231,23 +235,18 @@ void addClipped(const GaussianTerm& t, double inv_width, double level, double ha
   }
   const double k = inv_width * M_SQRT1_2;
   const ErfTable& table = ErfTable::instance();
-  const double w = t.width * std::sqrt(M_PI / 2.0), w2 = t.width * t.width;
   double erf_p, g_p;  // at the plateau's right end; its left end has -erf_p and the same g_p
   table.eval(half * M_SQRT1_2, &erf_p, &g_p);
   if (a < p_lo) {
     double erf_a, g_a;
     table.eval((a - t.center) * k, &erf_a, &g_a);
-    const double area = w * (-erf_p - erf_a);
-    m->area += area;
-    m->moment += t.center * area - w2 * (g_p - g_a);
+    addTailBetween(t, erf_a, g_a, -erf_p, g_p, m);
   }
   addPlateau(level, std::max(a, p_lo), std::min(b, p_hi), m);
   if (b > p_hi) {
     double erf_b, g_b;
     table.eval((b - t.center) * k, &erf_b, &g_b);
-    const double area = w * (erf_b - erf_p);
-    m->area += area;
-    m->moment += t.center * area - w2 * (g_b - g_p);
+    addTailBetween(t, erf_p, g_p, erf_b, g_b, m);
   }
 }
 }  // namespace
@@ -419,7 +418,7 @@ double FuzzyEngine::defuzzifyInOrder(const double s[5], const double q[5]) const
     for (int b = a + 1; b < n; ++b) {
       const int k = act[a], j = act[b];
       double x;
-      if (cross_q_[k][j] >= q[k] && cross_q_[k][j] >= q[j]) x = cross_y_[k][j];  // both tails
+      if (cross_q_[k][j] >= q[k] && cross_q_[k][j] >= q[j]) x = root_[k][j][1];  // both tails
       else if (q[k] >= q[j]) x = t[j].center - t[j].width * half[k];               // j rises to k's level
       else x = t[k].center + t[k].width * half[j];                                // k falls to j's level
       right[k] = std::min(right[k], x);

@@ -87,10 +87,10 @@ class FuzzyEngine {
   double root_[5][5][2]{};
   bool overtakes_[5][5][2]{};
   double inv_width_[5]{}, inv_torque_width_[3]{}, inv_angle_width_[3]{};  // divisions are slow on the hot path
-  // For centre-ordered terms k < j: where the unclipped g_k and g_j cross between their centres, and there
-  // q = -2 log g (so it compares with the clip levels' q without exp or log).
+  // For terms k < j: q = -2 log g where the unclipped g_k and g_j cross between their centres (root_[k][j][1]),
+  // so the centre-order path compares it with the clip levels' q without exp or log.
   bool centre_ordered_{false};
-  double cross_y_[5][5]{}, cross_q_[5][5]{};
+  double cross_q_[5][5]{};
   mutable unsigned long fallbacks_{0};
 };
 
