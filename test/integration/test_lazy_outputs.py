@@ -52,14 +52,16 @@ class LazyOutputs(unittest.TestCase):
                         "ft/wrench still subscribed after the last marker subscriber left: %s" % subscribers(wrench))
 
     def admittance_active(self, diag, timeout):
-        """The admittance controller's 'active' diagnostic value, once it has reported after now."""
+        """The admittance controller's 'active' diagnostic value, once it has reported after now. The updater's
+        first status ("Node starting up", no values) is not a report (a fresh-clone run read it as None)."""
         t0 = rospy.get_time()
         deadline = t0 + timeout
         while rospy.get_time() < deadline:
             for arr in reversed(diag.since(t0)):
                 for st in arr.status:
-                    if "admittance_controller" in st.name:
-                        return dict((v.key, v.value) for v in st.values).get("active"), st.message
+                    values = dict((v.key, v.value) for v in st.values)
+                    if "admittance_controller" in st.name and "active" in values:
+                        return values["active"], st.message
             rospy.sleep(0.1)
         return None, "no diagnostics from admittance_controller"
 
