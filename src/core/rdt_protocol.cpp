@@ -119,32 +119,73 @@ SequenceTracker::Kind SequenceTracker::update(uint32_t seq, uint32_t* lost) {
   return Kind::Gap;
 }
 
+void SampleClock::anchor(uint32_t ft_sequence, double received) {
+  have_ = true;
+  base_ = ft_sequence;
+  offset_ = received;
+  last_sensor_ = 0.0;
+  last_received_ = received;
+  learning_ = kLearningRecords;
+  restartWindow();
+  catching_up_ = false;
+  rising_ = false;
+  above_ = 0;
+  jump_pending_ = false;
+}
+
+void SampleClock::newest(uint32_t ft_sequence, double received) {
+  have_newest_ = true;
+  newest_sequence_ = ft_sequence;
+  newest_received_ = received;
+}
+
 double SampleClock::stamp(uint32_t ft_sequence, double received) {
-  if (!have_) {
-    have_ = true;
-    base_ = ft_sequence;
-    offset_ = received;
-    last_sensor_ = 0.0;
-    learning_ = kLearningRecords;
-    restartWindow();
-    catching_up_ = false;
-  }
+  // A record of the batch newest() named (read at the same instant, that record following it in one stream):
+  // on the wall clock, that newest record bounds this one's delay too, and is the evidence the offset follows.
+  // The older records of a batch are no evidence of a larger delay: they were only waiting to be read.
+  const bool in_batch = !can_stall_ && have_newest_ && received == newest_received_ &&
+                        static_cast<int32_t>(newest_sequence_ - ft_sequence) >= 0 &&
+                        static_cast<int32_t>(newest_sequence_ - ft_sequence) / ft_rate_ <= kBatchSpan;
+  if (!have_) anchor(in_batch ? newest_sequence_ : ft_sequence, received);
   const double sensor_time = static_cast<int32_t>(ft_sequence - base_) / ft_rate_;
-  const double offset = received - sensor_time;
-  if (std::fabs(offset - offset_) > 0.5) {
-    // the sensor restarted its counter, or the receive clock stepped (a wall clock set back or forward):
-    // re-anchor on this record; the stamps jump with it, backwards too
-    base_ = ft_sequence;
-    offset_ = received;
+  const double offset =
+      in_batch ? received - static_cast<int32_t>(newest_sequence_ - base_) / ft_rate_ : received - sensor_time;
+  const double jump = offset - offset_;
+  const double gap = received - last_received_;  // since the previous record's receipt
+  last_received_ = received;
+  // A record later than a re-anchoring jump, after a silence at least that long, is what a receive thread
+  // descheduled for that long reads first (the rest of its backlog follows in the same batch, each record less
+  // late), as well as the first after a receive clock set forward. Re-anchoring on it would stamp the backlog
+  // after its receipt (by up to half the silence while the new delay is learnt), so it waits: a backlog drains
+  // (the offsets fall back), a clock that was set keeps the new offset for kJumpConfirm.
+  if (jump > kJump && (jump_pending_ || jump <= gap + kJump)) {
+    if (!jump_pending_ || pending_offset_ - offset > kJumpSpread) {
+      jump_pending_ = true;  // the first such record, or one of a backlog still draining
+      pending_since_ = sensor_time;
+      pending_offset_ = offset;
+    }
+  } else {
+    jump_pending_ = false;
+  }
+  if (jump_pending_ && jump > kJump && sensor_time - pending_since_ < kJumpConfirm) {
+    // late until shown otherwise: on the old timeline, which puts it before its receipt; the offset is untouched
+    double stamp = sensor_time + offset_;
+    if (stamp <= last_) stamp = last_ + 1e-6;
+    last_ = stamp;
+    last_sensor_ = sensor_time;
+    return stamp;
+  }
+  if (std::fabs(jump) > kJump) {
+    // the sensor restarted its counter, or the receive clock stepped (a wall clock set back, or set forward and
+    // confirmed above): re-anchor on this record; the stamps jump with it, backwards too
+    anchor(ft_sequence, received);
     last_ = received;
-    last_sensor_ = 0.0;
-    learning_ = kLearningRecords;
-    restartWindow();
-    catching_up_ = false;
     return received;
   }
   // a smaller delay that every record has kept for kPersist: the learnt one is too large, follow it down quickly
   if (offset < offset_) {
+    above_ = 0;
+    rising_ = false;  // a record this early: the least delay is not larger after all
     if (below_ == 0) {
       below_since_ = sensor_time;
       below_max_ = offset;
@@ -158,6 +199,19 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
     }
   } else {
     restartWindow();
+    // a larger delay that every record has kept for kPersist (drift, a receive clock slewed forward by less than
+    // a re-anchoring jump): rise to the least of those records' offsets
+    if (above_ == 0) {
+      above_since_ = sensor_time;
+      above_min_ = offset;
+    }
+    above_min_ = std::min(above_min_, offset);
+    ++above_;
+    if (sensor_time - above_since_ >= kPersist && above_ >= 10) {
+      rising_ = above_min_ > offset_;
+      rise_to_ = above_min_;
+      above_ = 0;
+    }
   }
   if (catching_up_ && offset_ <= catch_up_to_) catching_up_ = false;
   if (offset < offset_) {
@@ -167,15 +221,27 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
     // cannot pull the stamps together: they keep the sensor's spacing.
     // a catch-up after a persistently smaller delay closes up by 5 %: the stamps' rate (what the contact test
     // differentiates against) stays within 5 % of the sensor's, and 0.35 s is corrected in 7 s
-    const double share = learning_ > 0 ? 0.5 : catching_up_ ? kCatchUpShare : 0.001;
+    // On a receive clock that cannot stall, a record received this early proves the delay is at most this:
+    // followed at once, so no stamp comes after its receipt.
+    const double share = !can_stall_ ? 1e300 : learning_ > 0 ? 0.5 : catching_up_ ? kCatchUpShare : 0.001;
     const double max_step = share * std::max(0.0, sensor_time - last_sensor_);
     offset_ = std::max(offset, offset_ - max_step);
-  } else {
-    offset_ += 0.001 * (offset - offset_);  // a larger one slowly: a late packet is not a slower clock
+  } else if (rising_) {
+    // Only a persistent larger delay, never a late record, moves the offset up: a burst of late records (the
+    // receive thread descheduled on a loaded host) would otherwise leave the stamps ahead of their receipt once
+    // delivery is prompt again, and the data would look fresher than it is. At kCatchUpShare, like a catch-up.
+    offset_ = std::min(rise_to_, offset_ + kCatchUpShare * std::max(0.0, sensor_time - last_sensor_));
+    if (offset_ >= rise_to_) rising_ = false;
   }
   if (learning_ > 0) --learning_;
+  const double spacing = std::max(0.0, sensor_time - last_sensor_);
   last_sensor_ = sensor_time;
   double stamp = sensor_time + offset_;
+  if (!can_stall_ && stamp < last_ + 0.5 * spacing) {
+    // the offset fell by more than the sensor's spacing (the last batch's newest record was late, this one is
+    // not): close up on the sensor's timeline at half its pace, never past this record's receipt
+    stamp = std::min(last_ + 0.5 * spacing, received);
+  }
   if (stamp <= last_) {
     // records read in one batch can both lower the offset and land on the same instant; keep the order
     stamp = last_ + 1e-6;

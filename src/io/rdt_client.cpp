@@ -64,7 +64,6 @@ int RdtClient::receive(int timeout_ms, std::vector<rdt::Record>* records, unsign
   if (fd_ < 0) return 0;
   pollfd p{fd_, POLLIN, 0};
   if (::poll(&p, 1, timeout_ms) <= 0) return 0;
-  constexpr int kBatch = 64;
   // 2048 bytes: a buffered packet holds at most 40 records (1440 bytes); anything longer is truncated, flagged
   // by the kernel, and dropped
   static thread_local std::array<std::array<uint8_t, 2048>, kBatch> bufs;

@@ -71,7 +71,8 @@ class FtDriverNodelet : public nodelet::Nodelet {
       return;
     }
     start_command_ = mode == "buffered" ? rdt::kStartBuffered : rdt::kStartRealtime;
-    clock_ = rdt::SampleClock(ft_rate_);
+    // a simulated clock can lag the sensor's records (delivered late), the wall clock cannot
+    clock_ = rdt::SampleClock(ft_rate_, ros::Time::isSimTime());
     tare_.setSamples(static_cast<std::size_t>(tare_samples_));
     software_tare_ = tare_mode == "software";
     if (handle_stage_) {
@@ -154,10 +155,24 @@ class FtDriverNodelet : public nodelet::Nodelet {
       // The health is judged here, at most every kHealthPeriod, not on a timer of the callback queue: a 200 Hz
       // timer cost three thread wake-ups per tick; this thread is awake for every packet anyway, and the short
       // poll keeps judging a silent sensor at the same rate.
-      const int got = client_.receive(static_cast<int>(kHealthPeriod * 1000), &records, &malformed);
+      int got = client_.receive(static_cast<int>(kHealthPeriod * 1000), &records, &malformed);
+      // A full read means more may be waiting (a backlog after this thread was descheduled): read it all before
+      // stamping, so the clock sees the newest sample first and places the older ones behind it.
+      for (int more = got; more >= io::RdtClient::kBatch && records.size() < kMaxBacklog;) {
+        more = client_.receive(0, &records, &malformed);
+        got += more;
+      }
       if (got > 0) {
         const double received = wallNow(), arrived = monoNow();
         malformed_ += malformed;
+        // the batch's newest sample first: on the wall clock it bounds the receive delay of all of them
+        if (!records.empty()) {
+          uint32_t newest = records.front().ft_sequence;
+          for (const rdt::Record& r : records) {
+            if (static_cast<int32_t>(r.ft_sequence - newest) > 0) newest = r.ft_sequence;
+          }
+          clock_.newest(newest, received);
+        }
         for (const rdt::Record& r : records) handle(r, received, arrived);
       }
       const double now_health = monoNow();
@@ -312,6 +327,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
   double receipts_first_{0.0};    // [s] monotonic arrival of its oldest entry
   static constexpr std::size_t kReceiptBatch = 50;
   static constexpr double kReceiptAge = 0.5;  // [s]
+  static constexpr std::size_t kMaxBacklog = 8192;  // records read before stamping, about 1 s at 7812 Hz
   ros::ServiceServer tare_srv_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::SteadyTimer diag_timer_;

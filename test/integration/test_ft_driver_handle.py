@@ -66,9 +66,10 @@ class DriverHandle(unittest.TestCase):
         self.assertEqual(sorted(inner - set(got)), [], "ft/handle stamps without a receipt")
         self.assertEqual(sorted(s for s in got if lo <= s <= hi and s not in inner), [],
                          "receipts for samples that closed no ft/handle message")
-        for s, r in got.items():
-            lag = r.to_sec() - s * 1e-9
-            self.assertTrue(-0.002 < lag < 1.0, "receipt %.6f s after its sample time" % lag)
+        lags = [r.to_sec() - s * 1e-9 for s, r in got.items()]
+        print("receipt after the sample time: %.6f to %.6f s" % (min(lags), max(lags)))
+        for lag in lags:
+            self.assertTrue(-0.001 < lag < 1.0, "receipt %.6f s after its sample time" % lag)
         receipts.sub.unregister()
 
         # ft/raw once subscribed: every record

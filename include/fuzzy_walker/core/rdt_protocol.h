@@ -73,23 +73,42 @@ class SequenceTracker {
 };
 
 /// Stamps records on the sensor's own sample clock instead of their jittery arrival: the time of ft_sequence
-/// (counted at the ADC rate) plus the smallest receive delay seen recently. The offset follows a smaller delay by
-/// at most half the sensor time that passed over the first records (learning the least delay), then by at most
-/// 0.1 % of it (a receive clock that stalls does not bunch the stamps), and a larger one at 0.1 % per record (clock
-/// drift). A smaller delay that persists, every record below the offset for kPersist of sensor time (a start-up
-/// on a loaded host learnt too large a delay), is followed by up to kCatchUpShare of the sensor time, down to
-/// the largest of those records' offsets: a receive clock stalled for less than kPersist never qualifies. A jump of more than
-/// 0.5 s either way re-anchors (a sensor that restarted its counter, or a receive clock that was set). Between
-/// re-anchors the stamps strictly increase. Times [s] on the caller's receive clock.
+/// (counted at the ADC rate) plus the smallest receive delay seen recently. Times [s] on the caller's receive
+/// clock.
+///
+/// On a receive clock that cannot stall (the host's wall clock), a smaller delay is followed at once: a record
+/// cannot be received before it was sampled, so no stamp comes after its record's receipt. newest(), told the
+/// newest record of a batch before the batch is stamped, lowers the offset first, so a batch's older records
+/// stay on the sensor's spacing rather than bunch on its receipt.
+///
+/// On one that can stall (a simulated clock, delivered late), a smaller delay may be the clock lagging: it is
+/// followed by at most half the sensor time that passed over the first records (learning the least delay), then
+/// by at most 0.1 % of it, so the stamps keep the sensor's spacing. One that every record keeps for kPersist of
+/// sensor time (a start-up on a loaded host learnt too large a delay) is followed by up to kCatchUpShare of the
+/// sensor time, down to the largest of those records' offsets; a stall shorter than kPersist never qualifies.
+///
+/// On both, a larger delay moves the offset only once every record has kept it for kPersist (clock drift; never
+/// a burst of late records, which would leave the stamps ahead of their receipt once delivery is prompt again):
+/// then up to the least of those records' offsets, by up to kCatchUpShare of the sensor time. A jump of more than
+/// kJump re-anchors (a sensor that restarted its counter, or a receive clock that was set); one to a larger offset
+/// that a silence as long could explain only once it holds for kJumpConfirm (a backlog read after the receive
+/// thread was descheduled drains instead, and is stamped as late). Between re-anchors the stamps strictly
+/// increase.
 class SampleClock {
  public:
-  explicit SampleClock(double ft_rate_hz = 7812.0) : ft_rate_(ft_rate_hz > 0 ? ft_rate_hz : 7812.0) {}
+  explicit SampleClock(double ft_rate_hz = 7812.0, bool receive_clock_can_stall = false)
+      : ft_rate_(ft_rate_hz > 0 ? ft_rate_hz : 7812.0), can_stall_(receive_clock_can_stall) {}
   double stamp(uint32_t ft_sequence, double received);
+  /// The newest record (largest ft_sequence) of the batch about to be stamped, all read at `received`; used for
+  /// the batch's records stamped with that same `received`, also across a restart().
+  void newest(uint32_t ft_sequence, double received);
   /// A new stream (numbered from 1 again): anchor on its first record.
   void restart() { have_ = false; }
 
  private:
+  void anchor(uint32_t ft_sequence, double received);
   double ft_rate_;
+  bool can_stall_;
   static constexpr int kLearningRecords = 100;
   static constexpr double kPersist = 0.5;  // [s] of sensor time, shorter than a re-anchoring jump could build
   static constexpr double kCatchUpShare = 0.05;  // stamps then advance at >= 95 % of the sensor's pace
@@ -103,6 +122,21 @@ class SampleClock {
   double below_since_{0}, below_max_{0};
   bool catching_up_{false};
   double catch_up_to_{0};  // the offset the catch-up ends at
+  // the records since the last one below the offset: how many, since when, their least offset; and the rise
+  long above_{0};
+  double above_since_{0}, above_min_{0};
+  bool rising_{false};
+  double rise_to_{0};  // the offset the rise ends at
+  // a jump to a larger offset awaiting confirmation: since when (sensor time), from which offset
+  static constexpr double kJump = 0.5;          // [s] an offset change this large re-anchors
+  static constexpr double kJumpConfirm = 0.05;  // [s] of sensor time a larger offset must hold to re-anchor
+  static constexpr double kJumpSpread = 0.02;   // [s] a fall of the offset beyond this: a backlog draining
+  bool jump_pending_{false};
+  double pending_since_{0}, pending_offset_{0}, last_received_{0};
+  static constexpr double kBatchSpan = 30.0;  // [s] of sensor time one batch can plausibly span
+  bool have_newest_{false};
+  uint32_t newest_sequence_{0};
+  double newest_received_{0};
 };
 
 }  // namespace rdt

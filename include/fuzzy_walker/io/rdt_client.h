@@ -27,7 +27,8 @@ class RdtClient {
   bool send(uint16_t command, uint32_t sample_count = 0);
   /// Drops every datagram already queued (old data would only add latency).
   void drain();
-  /// Waits up to timeout_ms for data, then reads what is queued (up to 64 datagrams). The records of every
+  static constexpr int kBatch = 64;  // datagrams one receive() reads at most
+  /// Waits up to timeout_ms for data, then reads what is queued (up to kBatch datagrams). The records of every
   /// well-formed packet are appended to *records, in order; a packet of a wrong length or truncated by the
   /// socket is dropped and counted in *malformed. Returns the number of datagrams read (0 on a timeout).
   int receive(int timeout_ms, std::vector<core::rdt::Record>* records, unsigned long* malformed);
