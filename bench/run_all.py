@@ -27,7 +27,8 @@ def run(cmd, **kw):
 DEFAULT = "driver_100"
 COLUMNS = (("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
            ("driver_100", "driver stage, 100 Hz"), ("driver_100_phase", "driver stage, 100 Hz, phase-locked tick"),
-           ("driver_100_standalone", "driver stage, 100 Hz, standalone"))
+           ("driver_100_standalone", "driver stage, 100 Hz, standalone"),
+           ("driver_100_rt", "driver stage, 100 Hz, realtime_priority 20"))
 
 
 def engine_runs(engine, n=5):
@@ -61,6 +62,9 @@ def main():
     s = json.load(open(out_json))
     os.unlink(out_json)
     new, sep = s[DEFAULT], s["driver_100_standalone"]
+    if not s["driver_100_rt"]["realtime_processes"]:
+        print("bench: SCHED_FIFO was not permitted here; the realtime_priority column ran at normal priority")
+        return 1
 
     (ours, fl100, ratio100, matched, flm, ratiom), ratios = engine_runs(engine)
 
@@ -102,7 +106,8 @@ def main():
         "| %s | %s | %s | %s |" % (name, " | ".join(vals), target, verdict))
     row("2. processing: datagram read by FtDriver -> command at ranger_base [µs] p50 / p99 (probe window, n %d)"
         % proc["n"], cells("processing_us", "%.0f / %.0f"),
-        "p99 ≤ 500 µs; ≥ 2× lower than standalone (%.1f× at p99)" % (proc_sep["p99"] / proc["p99"]),
+        "p99 ≤ 500 µs (realtime_priority 20: %s); ≥ 2× lower than standalone (%.1f× at p99)"
+        % (ok(s["driver_100_rt"]["processing_us"]["p99"] <= 500), proc_sep["p99"] / proc["p99"]),
         "%s, %s" % (ok(proc["p99"] <= 500), ok(proc_sep["p99"] / proc["p99"] >= 2.0)))
     row("2. delivery: RDT packet (stamp) -> datagram read by FtDriver [µs] p50 / p99", cells("delivery_us", "%.0f / %.0f"),
         "(the simulated sensor, the loopback, the receive thread's wake-up)", "")
@@ -128,7 +133,8 @@ def main():
     row("F/T driver, highest tested rate with zero loss [Hz]", ["%.0f" % lossless] + blank, "≥ 7000 Hz", ok(lossless >= 7000))
     if twist:
         row("2 Hz wrist twist (1 N m) on an 83 Hz, 0.3 N m vibration and 0.1 N m noise: rms error of what the 50 Hz "
-            "step sees [N m] (core::HandleAverager)", [twist.group(1), twist.group(1)] + [twist.group(2)] * 3,
+            "step sees [N m] (core::HandleAverager)",
+            [twist.group(1) if name in ("old", "driver") else twist.group(2) for name, _ in COLUMNS],
             "the mean tracks better than every sample", ok(float(twist.group(2)) < float(twist.group(1))))
     for t in pose["timing"]:
         node = t["mode"].startswith("video")

@@ -11,7 +11,9 @@ ranger_base's process) and is counted with the stack. Each configuration of CONF
 - driver: the handle stage in FtDriver's receive thread (where walker.launch puts it), every sample;
 - driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default);
 - driver_100_phase: the same with ranger_base's send tick locked to the commands' phase (~phase_lock);
-- driver_100 standalone: every nodelet in a process of its own (ranger_base and the simulated base together).
+- driver_100 standalone: every nodelet in a process of its own (ranger_base and the simulated base together);
+- driver_100_rt: the default with walker.launch realtime_priority:=20 (SCHED_FIFO for the manager, the F/T
+  receive thread one above; at normal priority, with realtime_exec's warning, where that is not permitted).
 
 RangerBase publishes base/command_timing (~publish_timing) for every 0x111 frame. A command's stamp is the
 stamp of the newest F/T sample behind it: the driver's RDT sample time, i.e. the moment the packet left the
@@ -56,6 +58,7 @@ LAUNCH = """<launch>
     <arg name="ft_calibration_url" value="http://127.0.0.1:{http}/netftcalapi.xml"/>
     <arg name="standalone" value="{standalone}"/>
     <arg name="ft_handle_in_driver" value="{in_driver}"/><arg name="ft_handle_rate" value="{handle_rate}"/>
+    <arg name="realtime_priority" value="{realtime_priority}"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
   <param name="ranger_base/publish_timing" value="true"/>
@@ -101,6 +104,11 @@ def cpu_ticks(pid):
     return int(f[11]) + int(f[12])  # utime + stime
 
 
+def sched_policy(pid):
+    """The process's scheduling policy (/proc/PID/stat field 41): 0 normal, 1 SCHED_FIFO."""
+    return int(open("/proc/%d/stat" % pid).read().rsplit(")", 1)[1].split()[38])
+
+
 def rss_kb(pid):
     for line in open("/proc/%d/status" % pid):
         if line.startswith("VmRSS:"):
@@ -121,14 +129,15 @@ def graph_pids(launch_pid):
 
 
 # name -> (every nodelet in its own process, handle stage in FtDriver's thread, ft/handle rate [Hz] (0: every
-# sample), ranger_base ~phase_lock)
+# sample), ranger_base ~phase_lock[, walker.launch realtime_priority: SCHED_FIFO for the manager, 0 by default])
 CONFIGS = {"old": (False, False, 0.0, False), "driver": (False, True, 0.0, False),
            "driver_100": (False, True, 100.0, False), "driver_100_phase": (False, True, 100.0, True),
-           "driver_100_standalone": (True, True, 100.0, False)}
+           "driver_100_standalone": (True, True, 100.0, False),
+           "driver_100_rt": (False, True, 100.0, False, 20)}
 PROBE_SECONDS = 15.0
 
 
-def run_config(standalone, in_driver, handle_rate, phase_lock, seconds, log):
+def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority=0, seconds=60.0, log=None):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
@@ -136,7 +145,8 @@ def run_config(standalone, in_driver, handle_rate, phase_lock, seconds, log):
         f.write(LAUNCH.format(rdt=free_port(socket.SOCK_DGRAM), http=free_port(),
                               standalone="true" if standalone else "false", handle_rate=handle_rate,
                               in_driver="true" if in_driver else "false",
-                              phase_lock="true" if phase_lock else "false"))
+                              phase_lock="true" if phase_lock else "false",
+                              realtime_priority=realtime_priority))
         launch_file = f.name
     proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
                             stderr=subprocess.STDOUT, start_new_session=True)
@@ -230,7 +240,8 @@ def measure(proc, seconds):
             "probe_commands": sum(1 for t in probed if t.first_frame),
             "probe_path_a_us": pct(np.array([t.arrival_latency for t in probed if t.first_frame]) * 1e6),
             "processes": len(pids), "rss_kb": rss, "rss_growth_kb": rss[-1][1] - rss[1][1] if len(rss) > 1 else 0,
-            "frames": len(frames), "frame_rate_hz": len(frames) / wall}
+            "frames": len(frames), "frame_rate_hz": len(frames) / wall,
+            "realtime_processes": sum(1 for p in pids if sched_policy(p) == 1)}  # SCHED_FIFO
 
 
 def main():
@@ -263,6 +274,7 @@ if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[1] == "--child":
         name = sys.argv[2]
         secs = float(sys.argv[4])
-        print(json.dumps(run_config(*CONFIGS[name], secs, sys.stderr)))
+        cfg = CONFIGS[name] + (0,) * (5 - len(CONFIGS[name]))
+        print(json.dumps(run_config(*cfg, seconds=secs, log=sys.stderr)))
     else:
         main()
