@@ -15,7 +15,7 @@ from fuzzy_walker.msg import CanFrame
 from geometry_msgs.msg import WrenchStamped
 from std_msgs.msg import Bool, Float64, String
 
-from walker_test_util import Collector
+from walker_test_util import Collector, wait_for_subscriber
 
 
 def s16(hi, lo):
@@ -40,6 +40,7 @@ class Hil(unittest.TestCase):
     def push(self, force, torque):
         w = WrenchStamped()  # stamp zero: on the handle now
         w.wrench.force.x, w.wrench.torque.z = force, torque
+        self.assertTrue(wait_for_subscriber(self.wrench_pub), "sim_ft_sensor never subscribed to sim/ft_wrench")
         for _ in range(5):  # the simulated sensor holds the last wrench it was given
             self.wrench_pub.publish(w)
             rospy.sleep(0.02)
@@ -49,7 +50,8 @@ class Hil(unittest.TestCase):
         return [motion(m) for m in self.frames.since(t0) if m.id == 0x111]
 
     def test_walker_on_simulated_hardware(self):
-        self.wrench_pub = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=10)
+        # latched: a subscriber that connects late still gets the wrench the simulated sensor is to hold
+        self.wrench_pub = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=10, latch=True)
         abduction = rospy.Publisher("test/abduction", Float64, queue_size=1, latch=True)
         camera = rospy.Publisher("test/camera", String, queue_size=1, latch=True)
         fault = rospy.Publisher("sim/ft_fault", String, queue_size=1, latch=True)

@@ -15,7 +15,7 @@ from fuzzy_walker.msg import Abduction, CanFrame, Keypoint3D, Skeleton
 from geometry_msgs.msg import TwistStamped, WrenchStamped
 
 from fuzzy_walker.sim.skeleton import abduction_of, body18
-from walker_test_util import Collector, settle
+from walker_test_util import Collector, settle, wait_for_subscriber
 
 FRAME = "zed2i_left_camera_frame"
 
@@ -25,7 +25,8 @@ class LeftArm(unittest.TestCase):
         self.tf = tf2_ros.Buffer()
         tf2_ros.TransformListener(self.tf)
         self.skel_pub = rospy.Publisher("body/skeleton_raw", Skeleton, queue_size=5)
-        self.wrench_pub = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=10)
+        # latched: a subscriber that connects late still gets the wrench the simulated sensor is to hold
+        self.wrench_pub = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=10, latch=True)
         self.angle = None
         self.timer = rospy.Timer(rospy.Duration(1.0 / 30), self.publish_skeleton)
 
@@ -56,6 +57,7 @@ class LeftArm(unittest.TestCase):
     def push(self, force, torque):
         w = WrenchStamped()  # stamp zero: on the handle now
         w.wrench.force.x, w.wrench.torque.z = force, torque
+        self.assertTrue(wait_for_subscriber(self.wrench_pub), "sim_ft_sensor never subscribed to sim/ft_wrench")
         for _ in range(5):
             self.wrench_pub.publish(w)
             rospy.sleep(0.02)

@@ -41,3 +41,13 @@ def settle(collector, seconds):
     t0 = rospy.get_time()
     rospy.sleep(seconds)
     return collector.since(t0)
+
+
+def wait_for_subscriber(pub, timeout=10.0):
+    """True once `pub` has a subscriber. A rospy publisher drops what it sends before the subscriber has
+    connected, so a test that sets a simulator's input must wait for the connection first (left_arm.test lost
+    its push that way once, and the walker "never drove")."""
+    deadline = rospy.get_time() + timeout
+    while pub.get_num_connections() == 0 and rospy.get_time() < deadline and not rospy.is_shutdown():
+        rospy.sleep(0.02)
+    return pub.get_num_connections() > 0
