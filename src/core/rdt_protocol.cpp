@@ -158,7 +158,7 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
   // late), as well as the first after a receive clock set forward. Re-anchoring on it would stamp the backlog
   // after its receipt (by up to half the silence while the new delay is learnt), so it waits: a backlog drains
   // (the offsets fall back), a clock that was set keeps the new offset for kJumpConfirm.
-  if (jump > kJump && (jump_pending_ || jump <= gap + kJump)) {
+  if (!can_stall_ && jump > kJump && (jump_pending_ || jump <= gap + kJump)) {
     if (!jump_pending_ || pending_offset_ - offset > kJumpSpread) {
       jump_pending_ = true;  // the first such record, or one of a backlog still draining
       pending_since_ = sensor_time;
@@ -197,7 +197,7 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
       catch_up_to_ = below_max_;
       restartWindow();
     }
-  } else {
+  } else if (!can_stall_) {
     restartWindow();
     // a larger delay that every record has kept for kPersist (drift, a receive clock slewed forward by less than
     // a re-anchoring jump): rise to the least of those records' offsets
@@ -226,6 +226,10 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
     const double share = !can_stall_ ? 1e300 : learning_ > 0 ? 0.5 : catching_up_ ? kCatchUpShare : 0.001;
     const double max_step = share * std::max(0.0, sensor_time - last_sensor_);
     offset_ = std::max(offset, offset_ - max_step);
+  } else if (can_stall_) {
+    // on a simulated clock as before: a larger delay slowly (a late packet is not a slower clock)
+    restartWindow();
+    offset_ += 0.001 * (offset - offset_);
   } else if (rising_) {
     // Only a persistent larger delay, never a late record, moves the offset up: a burst of late records (the
     // receive thread descheduled on a loaded host) would otherwise leave the stamps ahead of their receipt once

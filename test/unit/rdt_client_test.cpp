@@ -117,10 +117,12 @@ TEST(SampleClock, RemovesReceiveJitterAndKeepsTheOrder) {
     rdt::SampleClock clock(1000.0, can_stall);  // ft_sequence counts 1000 per second
     double last = -1;
     for (uint32_t k = 0; k < 2000; ++k) {
-      // arrivals 5 ms late on average, with up to 4 ms of jitter; two records per batch share a receive time
-      const double jitter = 0.004 * (((k - k % 2) * 7919) % 100) / 100.0;
-      const double received = 100.0 + (k - k % 2) * 0.001 + 0.006 + jitter;
-      if (k % 2 == 0) clock.newest(k + 1, received);
+      // up to 4 ms of jitter; two records per batch share a receive time. On the wall clock, each batch told
+      // its newest record first (as FtDriver does), the least delay is the newest's: 5 ms. On a simulated clock
+      // (no newest(); the stamps' original case) the arrivals are 5 ms late plus each record's own jitter.
+      const double jitter = 0.004 * (((can_stall ? k : k - k % 2) * 7919) % 100) / 100.0;
+      const double received = 100.0 + (k - k % 2) * 0.001 + (can_stall ? 0.005 : 0.006) + jitter;
+      if (!can_stall && k % 2 == 0) clock.newest(k + 1, received);
       const double s = clock.stamp(k, received);
       EXPECT_GT(s, last);
       if (!can_stall) {
@@ -178,7 +180,7 @@ TEST(SampleClock, FollowsAReceiveClockThatIsSet) {
 // delay was learnt): a loaded run of ft_driver_handle.test saw stamps 0.1-0.23 s after their receipt for
 // seconds. The backlog is stamped on the sensor's clock, before its receipt, and the stamps stay on it after.
 TEST(SampleClock, ABacklogAfterADescheduledReceiveThreadIsNotAClockStep) {
-  for (bool can_stall : kClocks) {
+  for (bool can_stall : {false}) {  // the wall clock: a simulated one keeps the old estimate
     rdt::SampleClock clock(1000.0, can_stall);
     uint32_t k = 0;
     double last = -1.0;
@@ -287,7 +289,7 @@ TEST(SampleClock, LearningTheDelayNeverBunchesTheStamps) {
 // to rise by 0.1 % of each late record's excess, about 11 ms a batch, so the prompt records after it were stamped
 // ahead of their receipt (a CI run saw 14 ms).
 TEST(SampleClock, LateBatchesNeverPutAStampAfterItsReceipt) {
-  for (bool can_stall : kClocks) {
+  for (bool can_stall : {false}) {  // the wall clock: a simulated one keeps the old estimate
     rdt::SampleClock clock(1000.0, can_stall);
     uint32_t k = 0;
     double last = -1.0;
@@ -317,7 +319,7 @@ TEST(SampleClock, LateBatchesNeverPutAStampAfterItsReceipt) {
 // every record has kept it for half a second, the stamps follow it at no more than 5 % above the sensor's rate,
 // and sit on the sensor's clock + the new delay within ten seconds.
 TEST(SampleClock, APersistentLargerDelayIsFollowed) {
-  for (bool can_stall : kClocks) {
+  for (bool can_stall : {false}) {  // the wall clock: a simulated one keeps the old estimate
     rdt::SampleClock clock(1000.0, can_stall);
     uint32_t k = 0;
     double last = -1.0;
