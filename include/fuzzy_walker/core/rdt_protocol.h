@@ -85,15 +85,17 @@ class SequenceTracker {
 /// followed by at most half the sensor time that passed over the first records (learning the least delay), then
 /// by at most 0.1 % of it, so the stamps keep the sensor's spacing. One that every record keeps for kPersist of
 /// sensor time (a start-up on a loaded host learnt too large a delay) is followed by up to kCatchUpShare of the
-/// sensor time, down to the largest of those records' offsets; a stall shorter than kPersist never qualifies.
+/// sensor time, down to the largest of those records' offsets; a stall shorter than kPersist never qualifies. A
+/// larger delay is followed at 0.1 % per record, and a jump of more than kJump re-anchors at once. This is the
+/// estimate the simulated trials were made with, unchanged.
 ///
-/// On both, a larger delay moves the offset only once every record has kept it for kPersist (clock drift; never
-/// a burst of late records, which would leave the stamps ahead of their receipt once delivery is prompt again):
-/// then up to the least of those records' offsets, by up to kCatchUpShare of the sensor time. A jump of more than
-/// kJump re-anchors (a sensor that restarted its counter, or a receive clock that was set); one to a larger offset
-/// that a silence as long could explain only once it holds for kJumpConfirm (a backlog read after the receive
-/// thread was descheduled drains instead, and is stamped as late). Between re-anchors the stamps strictly
-/// increase.
+/// On the wall clock, a larger delay moves the offset only once every batch has kept it for kPersist (clock
+/// drift; never a burst of late records, which would leave the stamps ahead of their receipt once delivery is
+/// prompt again): then up to the least of those offsets, by up to kCatchUpShare of the sensor time. A jump of
+/// more than kJump re-anchors (a sensor that restarted its counter, a receive clock that was set); one to a
+/// larger offset that a silence as long could explain only once it holds for kJumpConfirm (a backlog read after
+/// the receive thread was descheduled drains instead, and is stamped as late). Between re-anchors the stamps
+/// strictly increase.
 class SampleClock {
  public:
   explicit SampleClock(double ft_rate_hz = 7812.0, bool receive_clock_can_stall = false)
