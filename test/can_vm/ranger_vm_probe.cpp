@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
     std::printf("PROBE_ERROR %s\n", error.c_str());
     return 2;
   }
+  // the socket is bound: frames sent from now on are queued for the receive thread. The VM's init waits for
+  // this file before it plays the one-off feedback frames (a fixed 0.2 s wait lost them on a loaded host).
+  if (std::FILE* ready = std::fopen("/tmp/probe_ready", "w")) std::fclose(ready);
   io::RangerDriver driver(bus, io::RangerDriverConfig());
   std::atomic<bool> running{true};
   std::atomic<unsigned long> reopens{0}, closes{0};

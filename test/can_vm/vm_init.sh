@@ -25,7 +25,12 @@ base() {  # $1 = control mode byte, $2 = rounds of (0x211, 0x291, 50 ms)
     i=$((i + 1))
   done
 }
-sleep 0.2
+n=0
+while [ ! -e /tmp/probe_ready ] && [ $n -lt 200 ]; do  # the probe's socket is bound (up to 10 s)
+  sleep 0.05
+  n=$((n + 1))
+done
+[ -e /tmp/probe_ready ] || echo "VM_ERROR the probe never opened vcan0"
 cansend vcan0 221#012C00C8000000B9    # motion state: 0.3 m/s, 0.2 rad/s, steering 0.185 rad
 cansend vcan0 361#576400FCFFF10131    # BMS: 87 %, 100 %, 25.2 V, -1.5 A, 30.5 C
 cansend vcan0 231#0102030405060708    # light state: not used by the driver -> counted as unknown
