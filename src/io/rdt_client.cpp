@@ -2,7 +2,7 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
-#include <sys/time.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -45,7 +45,6 @@ bool RdtClient::open(const std::string& address, int port, int rcvbuf, std::stri
 void RdtClient::close() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
-  rcvtimeo_ms_ = 0;  // a new socket waits without a limit until told otherwise
 }
 
 bool RdtClient::send(uint16_t command, uint32_t sample_count) {
@@ -63,21 +62,8 @@ void RdtClient::drain() {
 
 int RdtClient::receive(int timeout_ms, std::vector<rdt::Record>* records, unsigned long* malformed) {
   if (fd_ < 0) return 0;
-  // One system call per wake-up, not a poll() and a read: recvmmsg waits for the first datagram (up to the
-  // socket's receive timeout), then takes what else is queued without waiting (MSG_WAITFORONE). At 1 kHz that
-  // is a thousand system calls a second fewer.
-  int flags = MSG_DONTWAIT;
-  if (timeout_ms != 0) {
-    flags = MSG_WAITFORONE;
-    if (timeout_ms != rcvtimeo_ms_) {
-      timeval tv{};  // zero: wait without a limit (a negative timeout, as for poll)
-      if (timeout_ms > 0) {
-        tv.tv_sec = timeout_ms / 1000;
-        tv.tv_usec = (timeout_ms % 1000) * 1000;
-      }
-      if (::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv)) == 0) rcvtimeo_ms_ = timeout_ms;
-    }
-  }
+  pollfd p{fd_, POLLIN, 0};
+  if (::poll(&p, 1, timeout_ms) <= 0) return 0;
   // 2048 bytes: a buffered packet holds at most 40 records (1440 bytes); anything longer is truncated, flagged
   // by the kernel, and dropped
   static thread_local std::array<std::array<uint8_t, 2048>, kBatch> bufs;
@@ -88,7 +74,7 @@ int RdtClient::receive(int timeout_ms, std::vector<rdt::Record>* records, unsign
     msgs[i].msg_hdr.msg_iov = &iov[i];
     msgs[i].msg_hdr.msg_iovlen = 1;
   }
-  const int n = ::recvmmsg(fd_, msgs.data(), kBatch, flags, nullptr);  // -1: timed out (EAGAIN) or interrupted
+  const int n = ::recvmmsg(fd_, msgs.data(), kBatch, MSG_DONTWAIT, nullptr);
   for (int i = 0; i < n; ++i) {
     const bool truncated = msgs[i].msg_hdr.msg_flags & MSG_TRUNC;
     if (truncated || rdt::decodePacket(bufs[i].data(), msgs[i].msg_len, &packet_) != rdt::Parse::Ok) {

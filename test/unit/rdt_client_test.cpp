@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -93,8 +94,12 @@ TEST(RdtClient, DrainDropsWhatIsQueuedAndReceiveTimesOut) {
   ::usleep(50000);
   client.drain();
   std::vector<rdt::Record> records;
+  // nothing queued: it waits the whole timeout (the driver judges a silent sensor on it), then reports none
+  const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(client.receive(50, &records, nullptr), 0);
+  EXPECT_GE(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0.049);
   EXPECT_TRUE(records.empty());
+  EXPECT_EQ(client.receive(0, &records, nullptr), 0);  // and a zero timeout only looks
 }
 
 TEST(RdtClient, RefusesBadAddressesAndSendsNothingClosed) {

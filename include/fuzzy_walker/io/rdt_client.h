@@ -35,7 +35,6 @@ class RdtClient {
 
  private:
   int fd_{-1};
-  int rcvtimeo_ms_{0};  // the socket's SO_RCVTIMEO as last set [ms]; 0: none
   std::vector<core::rdt::Record> packet_;
 };
 
