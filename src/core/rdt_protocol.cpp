@@ -143,13 +143,16 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
   // A record of the batch newest() named (read at the same instant, that record following it in one stream):
   // on the wall clock, that newest record bounds this one's delay too, and is the evidence the offset follows.
   // The older records of a batch are no evidence of a larger delay: they were only waiting to be read.
-  const bool in_batch = !can_stall_ && have_newest_ && received == newest_received_ &&
-                        static_cast<int32_t>(newest_sequence_ - ft_sequence) >= 0 &&
-                        static_cast<int32_t>(newest_sequence_ - ft_sequence) / ft_rate_ <= kBatchSpan;
+  // A named newest record that would move the offset by more than a re-anchoring jump is no evidence either (a
+  // counter that restarted within the batch, a corrupt ft_sequence): the record's own offset is used instead.
+  const int32_t behind = static_cast<int32_t>(newest_sequence_ - ft_sequence);
+  bool in_batch = !can_stall_ && have_newest_ && received == newest_received_ && behind >= 0 &&
+                  behind / ft_rate_ <= kBatchSpan;
   if (!have_) anchor(in_batch ? newest_sequence_ : ft_sequence, received);
   const double sensor_time = static_cast<int32_t>(ft_sequence - base_) / ft_rate_;
-  const double offset =
-      in_batch ? received - static_cast<int32_t>(newest_sequence_ - base_) / ft_rate_ : received - sensor_time;
+  const double newest_offset = received - (sensor_time + behind / ft_rate_);
+  in_batch = in_batch && std::fabs(newest_offset - offset_) <= kJump;
+  const double offset = in_batch ? newest_offset : received - sensor_time;
   const double jump = offset - offset_;
   const double gap = received - last_received_;  // since the previous record's receipt
   last_received_ = received;

@@ -254,6 +254,31 @@ TEST(SampleClock, AStartUpBacklogOnTheWallClockIsStampedBeforeItsReceipt) {
   }
 }
 
+// Bad input: a batch whose named newest record is far ahead of the stream (a corrupt ft_sequence, 5 s on the
+// sensor's clock) is no evidence of a shorter delay. Taking it as such made every record of the batch a jump,
+// each re-anchored and bunched on the receipt; now the batch stays on the sensor's clock, and so do the records
+// after it.
+TEST(SampleClock, AFarAheadNewestRecordIsNoEvidence) {
+  rdt::SampleClock clock(1000.0, false);
+  uint32_t k = 0;
+  double last = -1.0;
+  for (; k < 1000; ++k) last = clock.stamp(k, 10.0 + 0.001 * k + 0.002);
+  for (int batch = 0; batch < 3; ++batch) {
+    const double received = 10.0 + 0.001 * (k + 9) + 0.002;
+    clock.newest(k + 5000, received);
+    for (const uint32_t end = k + 10; k < end; ++k) {
+      const double s = clock.stamp(k, received);
+      EXPECT_NEAR(s, 10.0 + 0.001 * k + 0.002, 1e-6) << k;
+      EXPECT_GT(s, last);
+      last = s;
+    }
+  }
+  for (const uint32_t end = k + 100; k < end; ++k) {
+    const double s = clock.stamp(k, 10.0 + 0.001 * k + 0.002);
+    EXPECT_NEAR(s, 10.0 + 0.001 * k + 0.002, 1e-6) << k;
+  }
+}
+
 // The receive clock stops for 170 ms while the records keep coming (the host's clock delivered late, as a
 // simulated clock can be), then catches up: the stamps keep the sensor's spacing throughout.
 TEST(SampleClock, AStalledReceiveClockDoesNotBunchTheStamps) {
