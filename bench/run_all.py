@@ -25,10 +25,10 @@ def run(cmd, **kw):
 
 # The walker's defaults (walker.launch): the handle stage in FtDriver's thread, ft/handle at ft_handle_rate.
 DEFAULT = "driver_100"
-COLUMNS = (("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
+COLUMNS = [("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
            ("driver_100", "driver stage, 100 Hz"), ("driver_100_phase", "driver stage, 100 Hz, phase-locked tick"),
            ("driver_100_standalone", "driver stage, 100 Hz, standalone"),
-           ("driver_100_rt", "driver stage, 100 Hz, realtime_priority 20"))
+           ("driver_100_rt", "driver stage, 100 Hz, realtime_priority 20")]
 
 
 def engine_runs(engine, n=5):
@@ -62,9 +62,13 @@ def main():
     s = json.load(open(out_json))
     os.unlink(out_json)
     new, sep = s[DEFAULT], s["driver_100_standalone"]
-    if not s["driver_100_rt"]["realtime_processes"]:
-        print("bench: SCHED_FIFO was not permitted here; the realtime_priority column ran at normal priority")
-        return 1
+    # realtime_exec falls back to normal priority, with a warning, where SCHED_FIFO is not permitted: say so in
+    # the table rather than print a normal-priority run under the realtime name
+    rt_ran = bool(s["driver_100_rt"]["realtime_processes"])
+    if not rt_ran:
+        print("bench: SCHED_FIFO was not permitted here (README, Real-time scheduling): the realtime_priority "
+              "column ran at normal priority")
+        COLUMNS[-1] = ("driver_100_rt", "realtime_priority 20 NOT PERMITTED HERE: normal priority")
 
     (ours, fl100, ratio100, matched, flm, ratiom), ratios = engine_runs(engine)
 
@@ -107,7 +111,8 @@ def main():
     row("2. processing: datagram read by FtDriver -> command at ranger_base [µs] p50 / p99 (probe window, n %d)"
         % proc["n"], cells("processing_us", "%.0f / %.0f"),
         "p99 ≤ 500 µs (realtime_priority 20: %s); ≥ 2× lower than standalone (%.1f× at p99)"
-        % (ok(s["driver_100_rt"]["processing_us"]["p99"] <= 500), proc_sep["p99"] / proc["p99"]),
+        % (ok(s["driver_100_rt"]["processing_us"]["p99"] <= 500) if rt_ran else "not permitted here",
+           proc_sep["p99"] / proc["p99"]),
         "%s, %s" % (ok(proc["p99"] <= 500), ok(proc_sep["p99"] / proc["p99"] >= 2.0)))
     row("2. delivery: RDT packet (stamp) -> datagram read by FtDriver [µs] p50 / p99", cells("delivery_us", "%.0f / %.0f"),
         "(the simulated sensor, the loopback, the receive thread's wake-up)", "")
