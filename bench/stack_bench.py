@@ -274,7 +274,6 @@ if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[1] == "--child":
         name = sys.argv[2]
         secs = float(sys.argv[4])
-        cfg = CONFIGS[name] + (0,) * (5 - len(CONFIGS[name]))
-        print(json.dumps(run_config(*cfg, seconds=secs, log=sys.stderr)))
+        print(json.dumps(run_config(*CONFIGS[name], seconds=secs, log=sys.stderr)))
     else:
         main()
