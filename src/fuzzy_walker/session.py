@@ -280,7 +280,10 @@ class Graph:
         rospy.Subscriber("controller/state", ControllerState, lambda m: keep("controller", m.controller), queue_size=5)
         rospy.Subscriber("base/odom", Odometry, lambda m: keep("odom", (m.twist.twist.linear.x, m.twist.twist.angular.z)),
                          queue_size=5)
-        self.events = rospy.Publisher("session/event", String, queue_size=5, latch=True)
+        # Not latched: a latched topic hands its last message to every new subscriber, so each trial's recorder
+        # would open its bag with the previous trial's end mark. The start mark goes out once the trial's
+        # recorder is connected instead (Recorder.wait_connected).
+        self.events = rospy.Publisher("session/event", String, queue_size=5)
 
     def get(self, key, max_age=1.0):
         """The newest value of `key`, or None when there is none from the last max_age seconds (wall clock)."""
@@ -330,23 +333,37 @@ class Graph:
 class Recorder:
     """rosbag record of one trial, stopped by its PID; the bag is closed and synced to disk before it counts."""
 
-    def __init__(self, path, topics):
+    def __init__(self, path, topics, events=None):
+        """Starts rosbag record on `topics` and returns once the master lists it on all of them and, given the
+        session's event publisher, once that publisher has a connection to it: a mark published earlier would
+        not reach the bag."""
         import rosgraph
         self.path = path
+        # a name of its own per bag, so the connection to wait for is this recorder's, not the previous one's
+        # (whose socket the publisher may not have dropped yet)
+        stem = re.sub(r"[^A-Za-z0-9_]", "_", os.path.basename(path).rsplit(".bag", 1)[0])
+        self.name = "/session_recorder_" + stem
         self.log = open(path + ".log", "w")
-        self.p = subprocess.Popen(["rosbag", "record", "-O", path, "__name:=session_recorder"] + topics,
+        self.p = subprocess.Popen(["rosbag", "record", "-O", path, "__name:=" + self.name[1:]] + topics,
                                   stdout=self.log, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent)
         master = rosgraph.Master("/session")
         t0 = time.monotonic()
         while time.monotonic() - t0 < 20.0:
             subs = dict(master.getSystemState()[1])
-            if all("/session_recorder" in subs.get(t, []) for t in topics):
+            if all(self.name in subs.get(t, []) for t in topics) and (events is None or self.connected(events)):
                 return
             if self.p.poll() is not None:
                 break
-            time.sleep(0.1)
+            time.sleep(0.05)
         self.stop()
         raise RecordingFailed("rosbag record did not start (see %s.log)" % path)
+
+    def connected(self, publisher):
+        """Whether the rospy `publisher` has a live connection to this recorder (the caller id its subscriber
+        sent in the TCPROS handshake)."""
+        impl = getattr(publisher, "impl", None)
+        conns = list(getattr(impl, "connections", None) or [])
+        return any(getattr(c, "endpoint_id", None) == self.name and not getattr(c, "done", False) for c in conns)
 
     def alive(self):
         return self.p.poll() is None
@@ -472,7 +489,7 @@ class Session:
         name = "%s_a%d.bag" % (item["id"], number)
         path = os.path.join(self.folder, "bags", name)
         topics = TOPICS + (SKELETON_TOPICS if self.m.data["options"].get("record_skeleton") else [])
-        self.recorder = Recorder(path, topics)
+        self.recorder = Recorder(path, topics, self.graph.events)
         a = dict(item, attempt=number, bag=os.path.join("bags", name), status="recording", notes="", reason="",
                  start=self.graph.rospy.Time.now().to_sec(), end=None,
                  profile=(self.m.data["calibration"] or {}).get("file") if item["experiment"] == 2 else None)

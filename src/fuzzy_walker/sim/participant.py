@@ -65,7 +65,7 @@ def main(argv=None):
             if starts:
                 e = starts.popleft()
                 key = (e.get("session"), e.get("stamp"))  # one start mark per attempt of a session
-                if key in seen:  # the latched start of a trial already walked
+                if key in seen:  # a start mark of a trial already walked (sent again)
                     continue
                 seen.add(key)
                 ctrl = "CC" if e.get("controller") == "CC" else "PC"
