@@ -44,9 +44,55 @@ from fuzzy_walker.sim.camera import SimCamera
 from fuzzy_walker.sim.skeleton import body18
 
 DT = 0.01  # [s] simulated-clock step: 100 Hz ticks drive the 50 Hz timers of the graph
+# The clock waits for the graph: it does not run more than GRAPH_LAG [s, simulated] past the newest handle sample
+# the graph has published (ft/handle's stamp), for up to GRAPH_WAIT [s, wall] per tick. A loaded machine that
+# starves the F/T chain (the simulated sensor, the driver's thread) then slows the simulation instead of making
+# the supervisor see a stale handle that a real walker, whose sensor does not wait for the clock, would not
+# see. GRAPH_LAG is well below the freshness limits sim_trial.launch sets (0.1 s at speed 1). A handle stream
+# that stays behind for GRAPH_WAIT is a fault of the graph, not load: the clock then runs on, without waiting,
+# until the stream catches up again, so the graph's own reaction to it shows.
+GRAPH_LAG = 0.05
+GRAPH_WAIT = 1.0
 REPORT_TOPICS = ("/sim/user", "/cmd/safe", "/safety/state", "/controller/state")  # beside the analysis inputs, for the report
 TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/controller/state", "/safety/state",
           "/sim/user", "/sim/base_pose"]
+
+
+class GraphFollower:
+    """Holds the simulated clock for the graph (see GRAPH_LAG). `stamp` [s, simulated] is the newest handle
+    sample the graph has published; ticks, wall [s] and lost count the waits, their total and the give-ups."""
+
+    def __init__(self, lag=None, wait=None):
+        self.lag = GRAPH_LAG if lag is None else lag
+        self.wait = GRAPH_WAIT if wait is None else wait
+        self.stamp = None
+        self.behind = False  # the handle stream stayed behind for `wait`: the clock runs on until it catches up
+        self.ticks, self.wall, self.lost = 0, 0.0, 0
+
+    def hold(self, t):
+        """Before the clock moves on from t [s, simulated]: wait while the graph is more than `lag` behind, up to
+        `wait` [s, wall]. True when it waited."""
+        if self.stamp is None:
+            return False  # no stream yet: nothing to follow
+        if self.behind:
+            if t - self.stamp <= self.lag:
+                self.behind = False
+                log("trial: the graph's handle samples caught up with the clock at t=%.2f s" % t)
+            return False
+        if t - self.stamp <= self.lag:
+            return False
+        wall0 = time.monotonic()
+        while t - self.stamp > self.lag:
+            if time.monotonic() - wall0 > self.wait:
+                self.behind = True
+                self.lost += 1
+                log("trial: the graph's handle samples are %.2f s behind the clock at t=%.2f s after a %.1f s wait; "
+                    "the clock runs on" % (t - self.stamp, t, self.wait))
+                break
+            time.sleep(0.0005)
+        self.ticks += 1
+        self.wall += time.monotonic() - wall0
+        return True
 
 
 class Variant(collections.namedtuple("Variant", "rule source adapt window turn_time_constant")):
@@ -173,6 +219,10 @@ class Runner:
         self.state_sub = rospy.Subscriber("controller/state", ControllerState,
                                           lambda m: self.flags.__setitem__("handle", m.handle_valid))
         rospy.Subscriber("safety/state", SafetyState, lambda m: setattr(self, "safety", m))
+        # ft/handle at its 100 Hz as raw bytes: the header's stamp is all the clock needs (no deserialising)
+        self.graph = GraphFollower()
+        rospy.Subscriber("ft/handle", rospy.AnyMsg, self._handle_stamp, queue_size=1,
+                         tcp_nodelay=True)
         self.tf = tf2_ros.Buffer()
         tf2_ros.TransformListener(self.tf)
         self.t = 1.0
@@ -187,8 +237,18 @@ class Runner:
         self.session_start = 0.0  # [s, simulated] when the current session began (posture drift)
 
     # ---------------------------------------------------------------- clock and I/O
+    def _handle_stamp(self, raw):
+        import struct
+        buff = getattr(raw, "_buff", None)
+        if buff is None or len(buff) < 12:
+            return
+        _, secs, nsecs = struct.unpack_from("<III", buff, 0)  # std_msgs/Header: seq, stamp.secs, stamp.nsecs
+        self.graph.stamp = secs + 1e-9 * nsecs
+
     def advance(self):
         self.guard.check()
+        if self.graph.hold(self.t):
+            self.sync_wall, self.sync_sim = time.monotonic(), self.t  # the pace restarts here: no rush to make up the wait
         self.t += DT
         msg = self.Clock()
         msg.clock = self.rospy.Time.from_sec(self.t)
@@ -540,8 +600,10 @@ def protocol(args, out, env, launch):
             r.reset_adaptation()  # each session starts from its calibration
             r.set_params({"window": VARIANTS[v].window}, node="abduction_estimator")
             session(u, v)
-    log("trial: %.0f s simulated in %.0f s wall (%.1fx real time)" % (
-        r.sim_time_total, time.monotonic() - wall_start, r.sim_time_total / max(1e-9, time.monotonic() - wall_start)))
+    log("trial: %.0f s simulated in %.0f s wall (%.1fx real time); the clock waited for the graph at %d ticks, "
+        "%.1f s wall in all, and ran on without it %d time(s)" % (
+            r.sim_time_total, time.monotonic() - wall_start, r.sim_time_total / max(1e-9, time.monotonic() - wall_start),
+            r.graph.ticks, r.graph.wall, r.graph.lost))
     text = write_report(out, args, exp1, bags, raw, incomplete, incomplete_by)
     print(text, flush=True)
     log("trial: report %s" % os.path.join(out, "report.md"))

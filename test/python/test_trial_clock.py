@@ -1,0 +1,45 @@
+"""The simulated clock waits for the graph (trial.GraphFollower): it holds while the graph's newest handle
+sample is more than its lag behind, gives up after its wait on a stream that stays behind, and follows again
+once the stream catches up. Waits are judged against generous bounds: the machine may be busy."""
+import threading
+import time
+
+from fuzzy_walker import trial
+
+
+def test_nothing_to_follow_before_the_first_sample_or_within_the_lag():
+    g = trial.GraphFollower(lag=0.05, wait=5.0)
+    t0 = time.monotonic()
+    assert not g.hold(10.0)  # no handle sample yet
+    g.stamp = 9.96
+    assert not g.hold(10.0)  # 40 ms behind: within the lag
+    assert time.monotonic() - t0 < 1.0 and g.ticks == 0
+
+
+def test_the_clock_waits_until_the_graph_catches_up():
+    g = trial.GraphFollower(lag=0.05, wait=5.0)
+    g.stamp = 9.0  # a second behind: the graph stalled
+    threading.Timer(0.2, lambda: setattr(g, "stamp", 9.99)).start()
+    t0 = time.monotonic()
+    assert g.hold(10.0)
+    waited = time.monotonic() - t0
+    assert 0.19 <= waited < 4.0, waited
+    assert (g.ticks, g.lost, g.behind) == (1, 0, False) and g.wall >= 0.19
+
+
+def test_a_stream_that_stays_behind_is_given_up_until_it_catches_up():
+    g = trial.GraphFollower(lag=0.05, wait=0.2)
+    g.stamp = 5.0
+    t0 = time.monotonic()
+    assert g.hold(10.0)
+    assert time.monotonic() - t0 >= 0.2
+    assert g.behind and g.lost == 1
+    # given up: the clock runs on without waiting while the stream is still behind
+    t0 = time.monotonic()
+    assert not g.hold(10.5) and not g.hold(11.0)
+    assert time.monotonic() - t0 < 0.15 and g.lost == 1
+    # caught up: followed again, and a new stall is waited for
+    g.stamp = 10.99
+    assert not g.hold(11.0) and not g.behind
+    threading.Timer(0.1, lambda: setattr(g, "stamp", 11.5)).start()
+    assert g.hold(11.5) and g.ticks == 2 and not g.behind
