@@ -128,13 +128,18 @@ class KeypointsDepth(unittest.TestCase):
             self.assertFalse(a.valid, str(case))
             self.assertFalse(math.isnan(a.angle_raw_deg))
 
-        # depth 0.5 s off the keypoints: never paired, so no skeleton at all
+        # depth 5 s off the keypoints (max_sync_skew 0.05 s): never paired, so no skeleton from these inputs.
+        # The offset is well beyond the span of the ten sends: with 0.5 s, a send 0.5 s after the first on a busy
+        # machine met the first one's depth within the skew, a legitimate pair. A skeleton of the cases above can
+        # still arrive late: only those stamped from here on count
         self.skeleton.clear()
+        first = rospy.Time.now()
         for _ in range(10):
-            self.send(joints, depth_delay=0.5)
+            self.send(joints, depth_delay=5.0)
             rospy.sleep(0.05)
         rospy.sleep(0.5)
-        self.assertEqual(len(self.skeleton.since(0)), 0, "unsynchronised inputs were paired")
+        paired = [m.header.stamp.to_sec() for m in self.skeleton.since(0) if m.header.stamp >= first]
+        self.assertEqual(paired, [], "unsynchronised inputs were paired")
 
 
 if __name__ == "__main__":
