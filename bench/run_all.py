@@ -65,12 +65,6 @@ def main():
     # realtime_exec falls back to normal priority, with a warning, where SCHED_FIFO is not permitted: say so in
     # the table rather than print a normal-priority run under the realtime name
     rt_ran = bool(s["driver_100_rt"]["realtime_processes"])
-    # the stack's CPU is the graph's without the simulated base's thread: a run that did not find that thread
-    # would print the simulator's share as the stack's
-    missing = [n for n, _ in COLUMNS if s[n].get("simulator_threads") != 1]
-    if missing:
-        print("bench: the simulated base's thread (sim_base) was not found exactly once in %s" % ", ".join(missing))
-        return 1
     if not rt_ran:
         print("bench: SCHED_FIFO was not permitted here (README, Real-time scheduling): the realtime_priority "
               "column ran at normal priority")
@@ -131,10 +125,8 @@ def main():
     row("3. command age at each 0x111 frame [µs] p50 / p99 / max", cells("command_age_us", "%.0f / %.0f / %.0f", True),
         "p99 ≤ 21,000 µs (phase-locked: %s)" % ok(s["driver_100_phase"]["command_age_us"]["p99"] <= 21000),
         ok(age["p99"] <= 21000))
-    row("2. CPU of the stack at 1 kHz F/T, 30 Hz skeleton, 50 Hz CAN [%% of one core], %.0f s: without (with) "
-        "the simulated base's thread" % seconds,
-        ["%.1f (%.1f)" % (s[n]["cpu_percent"], s[n]["graph_cpu_percent"]) for n, _ in COLUMNS], "≤ 10 %",
-        ok(new["cpu_percent"] <= 10.0))
+    row("2. CPU of the stack at 1 kHz F/T, 30 Hz skeleton, 50 Hz CAN [%% of one core], %.0f s" % seconds,
+        ["%.1f" % s[n]["cpu_percent"] for n, _ in COLUMNS], "≤ 10 %", ok(new["cpu_percent"] <= 10.0))
     row("2. RSS of the stack: start -> end [MB], growth",
         ["%.1f -> %.1f, %+.2f" % (s[n]["rss_kb"][0][1] / 1024, s[n]["rss_kb"][-1][1] / 1024, s[n]["rss_growth_kb"] / 1024)
          for n, _ in COLUMNS], "growth < 1 MB", ok(all(s[n]["rss_growth_kb"] < 1024 for n, _ in COLUMNS)))

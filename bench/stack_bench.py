@@ -5,9 +5,8 @@ The walker graph (walker.launch, inputs external, simulated base on the in-proce
 ROS master with the simulated Axia80 streaming real-time RDT at 1 kHz (one record per UDP packet) into the
 FtDriver nodelet, a 30 Hz BODY_18 skeleton from this script, and the RangerBase nodelet writing 0x111 at
 50 Hz. The simulated sensor runs at nice 10, below the stack, so that on two shared cores its own stalls
-disturb the stack's figures less. The simulated base cannot be niced apart (the in-process CAN wire needs it in
-ranger_base's process), but its callbacks run on a thread of its own ("sim_base"), whose CPU time is taken out
-of the stack's. Each configuration of CONFIGS runs in turn:
+disturb the stack's figures less; the simulated base cannot be niced apart (the in-process CAN wire needs it in
+ranger_base's process) and is counted with the stack. Each configuration of CONFIGS runs in turn:
 - old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
 - driver: the handle stage in FtDriver's receive thread (where walker.launch puts it), every sample;
 - driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default);
@@ -29,10 +28,7 @@ datagram was read; built only while subscribed, so the main window does not pay 
 - base hop = first frame written - received by ranger_base;
 - delivery = datagram read by FtDriver - stamp  (the simulated sensor's sending, the loopback, the wake-up of
   the receive thread: what the stamp carries that is not the stack's processing).
-CPU is the graph processes' user+system time over the main window, in % of one core, without the simulated
-base's thread (cpu_percent; graph_cpu_percent with it, simulator_cpu_percent that thread alone). What the
-simulated base still costs the stack's share: roscpp's timer thread waking for its two timers, and ranger_base
-reading its feedback frames (which a real base's CAN traffic costs too). RSS is sampled every 5 s.
+CPU is the graph processes' user+system time over the main window, in % of one core; RSS is sampled every 5 s.
 
 Usage: bench/stack_bench.py [--seconds 60] [--json FILE]     (run from scripts/bench.sh)
 """
@@ -106,28 +102,6 @@ def cmdline(pid):
 def cpu_ticks(pid):
     f = open("/proc/%d/stat" % pid).read().rsplit(")", 1)[1].split()
     return int(f[11]) + int(f[12])  # utime + stime
-
-
-def thread_ticks(pid, name):
-    """(utime + stime, how many) of the process's threads called `name` (/proc/PID/task/TID/comm)."""
-    total, n = 0, 0
-    try:
-        tids = os.listdir("/proc/%d/task" % pid)
-    except OSError:
-        return 0, 0
-    for tid in tids:
-        try:
-            if open("/proc/%d/task/%s/comm" % (pid, tid)).read().strip() != name:
-                continue
-            f = open("/proc/%d/task/%s/stat" % (pid, tid)).read().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        total += int(f[11]) + int(f[12])
-        n += 1
-    return total, n
-
-
-SIM_THREAD = "sim_base"  # SimRangerBase's callback thread (src/sim/sim_ranger_base.cpp)
 
 
 def sched_policy(pid):
@@ -226,19 +200,13 @@ def measure(proc, seconds):
     pids = graph_pids(proc.pid)
     timings.clear()
     c0 = {p: cpu_ticks(p) for p in pids}
-    s0 = {p: thread_ticks(p, SIM_THREAD) for p in pids}
     w0 = time.monotonic()
     rss = [(0.0, sum(rss_kb(p) for p in pids))]
     while time.monotonic() - w0 < seconds:
         time.sleep(5.0)
         rss.append((time.monotonic() - w0, sum(rss_kb(p) for p in pids)))
     wall = time.monotonic() - w0
-    per_cent = lambda ticks: ticks / os.sysconf("SC_CLK_TCK") / wall * 100.0  # noqa: E731
-    graph_cpu = per_cent(sum(cpu_ticks(p) - c0[p] for p in pids))
-    s1 = {p: thread_ticks(p, SIM_THREAD) for p in pids}
-    sim_cpu = per_cent(sum(s1[p][0] - s0[p][0] for p in pids))
-    sim_threads = sum(s1[p][1] for p in pids)
-    cpu = graph_cpu - sim_cpu
+    cpu = sum(cpu_ticks(p) - c0[p] for p in pids) / os.sysconf("SC_CLK_TCK") / wall * 100.0
     frames = list(timings)
     # probe window: the datagram times of every sample, to take the stack's own processing apart
     receipts = {}
@@ -267,7 +235,6 @@ def measure(proc, seconds):
     pct = lambda x: {"p50": float(np.percentile(x, 50)), "p99": float(np.percentile(x, 99)),  # noqa: E731
                      "max": float(np.max(x)), "n": int(len(x))} if len(x) else None
     return {"path_a_us": pct(a), "path_b_us": pct(b), "command_age_us": pct(age), "cpu_percent": cpu,
-            "graph_cpu_percent": graph_cpu, "simulator_cpu_percent": sim_cpu, "simulator_threads": sim_threads,
             "processing_us": pct(np.array(processing) * 1e6), "base_hop_us": pct(np.array(base_hop) * 1e6),
             "delivery_us": pct(np.array(delivery) * 1e6),
             "probe_commands": sum(1 for t in probed if t.first_frame),

@@ -6,22 +6,15 @@
 // AgileX publishes neither the Ranger Mini V3's acceleration nor its braking: the defaults (speeding up at
 // 1 m/s^2, braking at 4 m/s^2, wheels steering at 2 rad/s) are assumptions of this simulator, parameters so a
 // lab can set what it measures on its base (doc/simulation.md).
-// Its callbacks (physics, feedback, faults) run on a queue and a thread of its own, named "sim_base", not on the
-// manager's: the in-process wire puts it in ranger_base's process, and the benchmark takes that thread's CPU
-// time out of the stack's (bench/stack_bench.py), so the figure is the stack's and not the simulator's.
 #include <geometry_msgs/Pose2D.h>
 #include <nodelet/nodelet.h>
-#include <pthread.h>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <memory>
 #include <mutex>
-#include <thread>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "fuzzy_walker/CanFrame.h"
@@ -33,19 +26,9 @@
 namespace fuzzy_walker {
 
 class SimRangerBaseNodelet : public nodelet::Nodelet {
- public:
-  ~SimRangerBaseNodelet() override {
-    timer_.stop();
-    feedback_timer_.stop();
-    fault_sub_.shutdown();
-    running_ = false;
-    if (thread_.joinable()) thread_.join();
-  }
-
  private:
   void onInit() override {
-    ros::NodeHandle nh(getNodeHandle());
-    nh.setCallbackQueue(&queue_);
+    ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     std::string wire;
     pnh.param<std::string>("inproc_wire", wire, "ranger");
@@ -68,10 +51,6 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     // simulated base stopped moving and reporting frames while the stack under test was fine.
     timer_.start(nh, kStep, [this](double /*lateness*/) { tick(); });
     feedback_timer_ = nh.createSteadyTimer(ros::WallDuration(kPeriod), [this](const ros::SteadyTimerEvent&) { feedback(); });
-    thread_ = std::thread([this] {
-      pthread_setname_np(pthread_self(), "sim_base");
-      while (running_) queue_.callAvailable(ros::WallDuration(0.1));
-    });
   }
 
   // "standby": a reboot (standby, 0x421 ignored for 0.5 s); "rc": the remote takes over until "none";
@@ -178,7 +157,6 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     bus_->send(f);
   }
 
-  ros::CallbackQueue queue_;  // before the timers and the subscriber: they post to it until they are gone
   std::unique_ptr<io::CanBus> bus_;
   core::AckermannGeometry geometry_;
   core::Odometry2D odom_;
@@ -194,8 +172,6 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   double last_tick_{-1.0};  // [s] guard clock of the previous physics step
   double since_pose_{0.0}, pose_rate_{50.0};
   std::mutex mutex_;  // the physics (guard timer), the feedback (steady timer) and the fault callback
-  std::atomic<bool> running_{true};
-  std::thread thread_;  // last: joined in the destructor, before anything it uses goes
   static constexpr double kStep = 0.005;   // [s] physics and command handling
   static constexpr double kPeriod = 0.02;  // [s] the base's 50 Hz feedback period
 };

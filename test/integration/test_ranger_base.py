@@ -125,29 +125,6 @@ class RangerBase(unittest.TestCase):
         arc = sum(math.hypot(x2 - x1, y2 - y1) for (x1, y1), (x2, y2) in zip(pts, pts[1:]))
         self.assertAlmostEqual(arc / (len(pts) - 1) * 50.0, v, delta=0.02)
 
-    def test_the_simulated_base_runs_on_a_thread_of_its_own(self):
-        """Its callbacks run on one thread named sim_base in the manager, not on the manager's queue: the
-        benchmark takes that thread's CPU time out of the stack's (bench/stack_bench.py SIM_THREAD)."""
-        import os
-        import rosgraph
-        import xmlrpc.client
-        uri = rosgraph.Master("/test_ranger_base").lookupNode("/base_manager")
-        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/test_ranger_base")
-        self.assertEqual(code, 1)
-        names = {}
-        for tid in os.listdir("/proc/%d/task" % pid):
-            try:
-                names.setdefault(open("/proc/%d/task/%s/comm" % (pid, tid)).read().strip(), []).append(tid)
-            except OSError:
-                pass
-        self.assertEqual(len(names.get("sim_base", [])), 1, names)
-        # and it is the one that runs the physics: it uses CPU time while the base is simulated
-        stat = "/proc/%d/task/%s/stat" % (pid, names["sim_base"][0])
-        f = open(stat).read().rsplit(")", 1)[1].split()
-        rospy.sleep(2.0)
-        g = open(stat).read().rsplit(")", 1)[1].split()
-        self.assertGreater(int(g[11]) + int(g[12]), int(f[11]) + int(f[12]))
-
 
 if __name__ == "__main__":
     rospy.init_node("test_ranger_base")
