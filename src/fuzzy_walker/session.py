@@ -282,7 +282,7 @@ class Graph:
                          queue_size=5)
         # Not latched: a latched topic hands its last message to every new subscriber, so each trial's recorder
         # would open its bag with the previous trial's end mark. The start mark goes out once the trial's
-        # recorder is connected instead (Recorder.wait_connected).
+        # recorder is connected instead (Recorder, its `events` argument).
         self.events = rospy.Publisher("session/event", String, queue_size=5)
 
     def get(self, key, max_age=1.0):
