@@ -58,6 +58,16 @@ TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/contro
           "/sim/user", "/sim/base_pose"]
 
 
+def header_stamp(buff):
+    """The stamp [s] of a serialised message that starts with a std_msgs/Header (seq, stamp.secs, stamp.nsecs,
+    little-endian uint32), or None for a buffer too short to hold one or nanoseconds past a second."""
+    import struct
+    if buff is None or len(buff) < 12:
+        return None
+    _, secs, nsecs = struct.unpack_from("<III", buff, 0)
+    return secs + 1e-9 * nsecs if nsecs < 1000000000 else None
+
+
 class GraphFollower:
     """Holds the simulated clock for the graph (see GRAPH_LAG). `stamp` [s, simulated] is the newest handle
     sample the graph has published; ticks, wall [s] and lost count the waits, their total and the give-ups."""
@@ -238,12 +248,9 @@ class Runner:
 
     # ---------------------------------------------------------------- clock and I/O
     def _handle_stamp(self, raw):
-        import struct
-        buff = getattr(raw, "_buff", None)
-        if buff is None or len(buff) < 12:
-            return
-        _, secs, nsecs = struct.unpack_from("<III", buff, 0)  # std_msgs/Header: seq, stamp.secs, stamp.nsecs
-        self.graph.stamp = secs + 1e-9 * nsecs
+        stamp = header_stamp(getattr(raw, "_buff", None))
+        if stamp is not None:
+            self.graph.stamp = stamp
 
     def advance(self):
         self.guard.check()

@@ -43,3 +43,18 @@ def test_a_stream_that_stays_behind_is_given_up_until_it_catches_up():
     assert not g.hold(11.0) and not g.behind
     threading.Timer(0.1, lambda: setattr(g, "stamp", 11.5)).start()
     assert g.hold(11.5) and g.ticks == 2 and not g.behind
+
+
+def test_the_stamp_is_read_from_a_serialised_handle_message():
+    import io
+    import rospy
+    from fuzzy_walker.msg import HandleInput
+    m = HandleInput()
+    m.header.seq, m.header.stamp = 7, rospy.Time(1234, 567000000)
+    m.push_force, m.grip_torque = 12.5, -0.3
+    b = io.BytesIO()
+    m.serialize(b)
+    assert abs(trial.header_stamp(b.getvalue()) - 1234.567) < 1e-9
+    # malformed: too short, or nanoseconds past a second; nothing to follow
+    assert trial.header_stamp(b.getvalue()[:11]) is None and trial.header_stamp(None) is None
+    assert trial.header_stamp(b"\0\0\0\0" + (5).to_bytes(4, "little") + (2 * 10 ** 9).to_bytes(4, "little")) is None
