@@ -48,22 +48,46 @@ def run(tmp_path_factory):
     return run_trial(tmp_path_factory.mktemp("trials"), "--users", "5")
 
 
+def drift_tracker(states, start, drift_dps, time_constant):
+    """Where the adaptation's first-order law (core::MiddleAdaptation) would end if it saw only the virtual
+    user's true drift, drift_dps * (t - start) [deg], and learnt in exactly the periods the controller did:
+    the yardstick for one session, whose learning time varies from run to run with the walking."""
+    offset, prev = 0.0, None
+    for m in states:
+        if not m.adaptation:
+            continue
+        t = m.header.stamp.to_sec()
+        if prev is not None and m.adapting:
+            offset += (1.0 - math.exp(-(t - prev) / time_constant)) * (drift_dps * (t - start) - offset)
+        prev = t
+    return offset
+
+
 def test_adaptation_follows_a_drifting_posture(tmp_path):
     """The virtual user's posture drifts 1 deg/min upwards after calibration (the option, off by default); the
-    online adaptation moves the abduction terms up after it, within the drift the session accumulated."""
-    rc, out, d = run_trial(tmp_path, "--users", "5", "--variants", "PC-all",
-                           "--posture-drift", "1")
+    online adaptation moves the abduction terms up after it, within the drift the session accumulated.
+
+    The offset it reaches depends on how long the session walked straight (its learning time, 40-60 % of a
+    session here), so it is held against drift_tracker on the same session rather than a fixed figure. Without a
+    drift the same session ends within 0.07 deg of zero (largest 0.18 deg; three development runs)."""
+    import rosbag
+    from fuzzy_walker.cfg import FuzzyControllerConfig
+    drift = 1.0  # [deg/min]
+    rc, out, d = run_trial(tmp_path, "--users", "5", "--variants", "PC-all", "--posture-drift", "%g" % drift)
     assert rc == 0, out[-4000:]
     s = json.load(open(os.path.join(d, "summary.json")))
-    assert s["posture_drift"] == 1.0
+    assert s["posture_drift"] == drift
     a = s["adaptation"]["5-PC-all"]
-    import rosbag
     with rosbag.Bag(os.path.join(d, "bags", "exp2_user5_PC-all.bag")) as bag:
-        span = bag.get_end_time() - bag.get_start_time()
-    print("posture drift 1 deg/min over a %.0f s session: the adaptation ended at %+.2f deg (largest %.2f), "
-          "learning %.0f %% of the time" % (span, a["final_offset"], a["max_offset"], 100 * a["learning"]))
+        start, span = bag.get_start_time(), bag.get_end_time() - bag.get_start_time()
+        states = [m for _, m, _ in bag.read_messages(topics=["/controller/state"])]
+    expected = drift_tracker(states, start, drift / 60.0, FuzzyControllerConfig.defaults["adapt_time_constant"])
+    print("posture drift %g deg/min over a %.0f s session: the adaptation ended at %+.2f deg (largest %.2f; a "
+          "tracker of the true drift, learning when it did, %+.2f), learning %.0f %% of the time" % (
+              drift, span, a["final_offset"], a["max_offset"], expected, 100 * a["learning"]))
     assert a["learning"] > 0.05
-    assert 0.5 < a["final_offset"] <= span / 60.0 + 0.5
+    assert 0.2 < a["final_offset"] <= drift * span / 60.0 + 0.5  # up, beyond the no-drift spread
+    assert abs(a["final_offset"] - expected) <= 0.25 + 0.25 * expected
     assert "**Adaptation.**" in open(os.path.join(d, "report.md")).read()
 
 
