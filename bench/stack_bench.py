@@ -1,17 +1,18 @@
 #!/usr/bin/env python3
 """Whole-stack benchmark: sensor-to-command latency, command age at the base, CPU and RSS of the graph.
 
-The walker graph (walker.launch, inputs external, simulated base on the in-process CAN wire) runs on its own
-ROS master with the simulated Axia80 streaming real-time RDT at 1 kHz (one record per UDP packet) into the
+The walker graph (walker.launch, inputs external, ranger_base on the unix wire to the simulated base) runs on
+its own ROS master with the simulated Axia80 streaming real-time RDT at 1 kHz (one record per UDP packet) into the
 FtDriver nodelet, a 30 Hz BODY_18 skeleton from this script, and the RangerBase nodelet writing 0x111 at
-50 Hz. The simulated sensor runs at nice 10, below the stack, so that on two shared cores its own stalls
-disturb the stack's figures less; the simulated base cannot be niced apart (the in-process CAN wire needs it in
-ranger_base's process) and is counted with the stack. Each configuration of CONFIGS runs in turn:
+50 Hz. The simulators run at nice 10, below the stack, so that on two shared cores their own stalls disturb
+the stack's figures less: the simulated sensor, and the simulated base in a process of its own on the unix wire
+(io::UnixWireBus, one datagram per frame as on SocketCAN), so that neither is counted with the stack. Each
+configuration of CONFIGS runs in turn:
 - old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
 - driver: the handle stage in FtDriver's receive thread (where walker.launch puts it), every sample;
 - driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default);
 - driver_100_phase: the same with ranger_base's send tick locked to the commands' phase (~phase_lock);
-- driver_100 standalone: every nodelet in a process of its own (ranger_base and the simulated base together);
+- driver_100 standalone: every nodelet in a process of its own (ranger_base stays in the manager);
 - driver_100_rt: the default with walker.launch realtime_priority:=20 (SCHED_FIFO for the manager, the F/T
   receive thread one above; at normal priority, with realtime_exec's warning, where that is not permitted).
 
@@ -53,14 +54,16 @@ LAUNCH = """<launch>
     <rosparam param="wrench">[15.0, 0.0, 0.0, 0.0, 0.0, 0.3]</rosparam>
   </node>
   <include file="$(find fuzzy_walker)/launch/walker.launch">
-    <arg name="camera" value="external"/><arg name="base_interface" value="inproc"/><arg name="controller" value="fuzzy"/>
+    <arg name="camera" value="external"/><arg name="base_interface" value="unix"/><arg name="unix_wire" value="{wire}"/><arg name="controller" value="fuzzy"/>
     <arg name="ft_address" value="127.0.0.1"/><arg name="ft_port" value="{rdt}"/>
     <arg name="ft_calibration_url" value="http://127.0.0.1:{http}/netftcalapi.xml"/>
     <arg name="standalone" value="{standalone}"/>
     <arg name="ft_handle_in_driver" value="{in_driver}"/><arg name="ft_handle_rate" value="{handle_rate}"/>
     <arg name="realtime_priority" value="{realtime_priority}"/>
   </include>
-  <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
+  <node pkg="nodelet" type="nodelet" name="sim_base" args="standalone fuzzy_walker/SimRangerBase" launch-prefix="nice -n 10">
+    <param name="interface" value="unix"/><param name="unix_wire" value="{wire}"/>
+  </node>
   <param name="ranger_base/publish_timing" value="true"/>
   <param name="ranger_base/phase_lock" value="{phase_lock}"/>
 </launch>"""
@@ -118,12 +121,13 @@ def rss_kb(pid):
 
 def graph_pids(launch_pid):
     """The walker stack's processes: the nodelet manager(s) and the standalone nodelets. Not counted: the
-    simulators, roslaunch, the master, this script, and the idle `nodelet load` clients roslaunch keeps alive
-    for each nodelet in a manager."""
+    simulators (the simulated base is a standalone nodelet, named sim_base), roslaunch, the master, this script,
+    and the idle `nodelet load` clients roslaunch keeps alive for each nodelet in a manager."""
     out = []
     for p in descendants(launch_pid):
         c = cmdline(p).split()
-        if len(c) >= 2 and c[0].endswith("nodelet") and c[1] in ("manager", "standalone"):
+        if len(c) >= 2 and c[0].endswith("nodelet") and c[1] in ("manager", "standalone") and \
+                "__name:=sim_base" not in c:
             out.append(p)
     return out
 
@@ -146,7 +150,8 @@ def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority
                               standalone="true" if standalone else "false", handle_rate=handle_rate,
                               in_driver="true" if in_driver else "false",
                               phase_lock="true" if phase_lock else "false",
-                              realtime_priority=realtime_priority))
+                              realtime_priority=realtime_priority,
+                              wire="bench_%d_%d" % (os.getpid(), port)))  # abstract names are machine-wide
         launch_file = f.name
     proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
                             stderr=subprocess.STDOUT, start_new_session=True)

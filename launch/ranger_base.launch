@@ -1,7 +1,8 @@
 <launch>
   <!-- Loads fuzzy_walker/RangerBase (CAN base output) into an existing nodelet manager. -->
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
-  <arg name="interface" default="socketcan" doc="socketcan (can0 on the walker) or inproc (simulator)"/>
+  <arg name="interface" default="socketcan" doc="socketcan (can0 on the walker), inproc (simulator in this manager) or unix (simulator in another process, on the wire unix_wire)"/>
+  <arg name="unix_wire" default="ranger" doc="with interface:=unix: the wire's name, the same as the simulated base's"/>
   <arg name="can_device" default="can0"/>
   <arg name="cmd_topic" default="cmd/safe" doc="the command the base executes: the safety supervisor's output"/>
   <arg name="spot_turn" default="hold" doc="hold or spin: what omega with v = 0 does"/>
@@ -14,6 +15,7 @@
     <remap from="base/cmd" to="$(arg cmd_topic)"/>
     <param name="interface" value="$(arg interface)"/>
     <param name="can_device" value="$(arg can_device)"/>
+    <param name="unix_wire" value="$(arg unix_wire)"/>
     <param name="spot_turn" value="$(arg spot_turn)"/>
     <param name="spin_bytes" value="$(arg spin_bytes)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>

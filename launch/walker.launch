@@ -13,7 +13,8 @@
                without vision, so the safety supervisor's degraded mode (straight and slow) applies from the
                start.
        Base:   RangerBase on can_device (SocketCAN). base_interface:=inproc puts it on an in-process CAN wire
-               instead, for the simulator and the hardware-in-the-loop test.
+               instead, for the simulator and the hardware-in-the-loop test; base_interface:=unix on a wire to a
+               simulated base in another process (the benchmark).
        Then the handle stage (ft/handle; in FtDriver's receive thread, or the FtInput nodelet when the F/T
        data comes from elsewhere or ft_handle_in_driver:=false), KeypointInput, AbductionEstimator, both controllers, the SafetySupervisor (always between
        the controllers and the base), WalkerViz, robot_state_publisher with the walker's URDF, and the
@@ -42,8 +43,9 @@
   <arg name="ft_mode" default="realtime" doc="RDT streaming: realtime (0x0002) or buffered (0x0003)"/>
   <arg name="ft_handle_in_driver" default="true" doc="with ft_source:=driver: the handle stage runs in FtDriver's receive thread (no FtInput nodelet, one hop less); false: FtInput on ft/raw"/>
   <arg name="ft_handle_rate" default="100" doc="[Hz] ft/handle rate: 30-2000 as the mean of the samples in between (the handle stage's ~handle_rate; 100 by default: the controllers step at 50 Hz), or 0 every F/T sample"/>
-  <arg name="base_interface" default="socketcan" doc="socketcan (the real base on can_device) or inproc (simulator, hardware-in-the-loop test)"/>
+  <arg name="base_interface" default="socketcan" doc="socketcan (the real base on can_device), inproc (simulator, hardware-in-the-loop test) or unix (simulated base in another process, bench/)"/>
   <arg name="can_device" default="can0" doc="SocketCAN interface of the Ranger Mini V3"/>
+  <arg name="unix_wire" default="ranger" doc="with base_interface:=unix: the wire's name, the same as the simulated base's ~unix_wire"/>
   <arg name="rviz" default="false"/>
   <arg name="manager" default="walker_manager"/>
   <arg name="standalone" default="false" doc="true: every nodelet in a process of its own (for comparison, bench/); ranger_base stays in the manager"/>
@@ -163,6 +165,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="interface" value="$(arg base_interface)"/>
     <arg name="can_device" value="$(arg can_device)"/>
+    <arg name="unix_wire" value="$(arg unix_wire)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
   </include>
 

@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <algorithm>
+#include <cstddef>
 #include <map>
 
 #include <linux/can.h>
@@ -12,10 +14,30 @@
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 namespace fuzzy_walker {
 namespace io {
+
+namespace {
+// A standard data frame as the kernel's struct can_frame, both ways (SocketCAN and the unix wire carry the same)
+bool encode(const core::CanFrame& f, struct can_frame* cf) {
+  if (f.dlc > 8 || f.id > CAN_SFF_MASK) return false;
+  std::memset(cf, 0, sizeof(*cf));
+  cf->can_id = f.id;
+  cf->can_dlc = f.dlc;
+  std::memcpy(cf->data, f.data.data(), f.dlc);
+  return true;
+}
+
+void decode(const struct can_frame& cf, core::CanFrame* f) {
+  f->id = cf.can_id & CAN_SFF_MASK;
+  f->dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
+  f->data.fill(0);
+  std::memcpy(f->data.data(), cf.data, f->dlc);
+}
+}  // namespace
 
 int openSocketCan(const std::string& interface, uint32_t filter_id, uint32_t filter_mask, std::string* error) {
   int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
@@ -78,12 +100,8 @@ bool SocketCanBus::isOpen() const {
 }
 
 bool SocketCanBus::send(const core::CanFrame& f) {
-  if (f.dlc > 8 || f.id > CAN_SFF_MASK) return false;
   struct can_frame cf;
-  std::memset(&cf, 0, sizeof(cf));
-  cf.can_id = f.id;
-  cf.can_dlc = f.dlc;
-  std::memcpy(cf.data, f.data.data(), f.dlc);
+  if (!encode(f, &cf)) return false;
   std::lock_guard<std::mutex> lock(mutex_);
   if (fd_ < 0 || link_lost_) return false;
   const ssize_t n = ::write(fd_, &cf, sizeof(cf));
@@ -124,11 +142,112 @@ CanRead SocketCanBus::receive(core::CanFrame* f, int timeout_ms, uint32_t* detai
     if (detail) *detail = cf.can_id & CAN_ERR_MASK;
     return CanRead::BusError;
   }
-  f->id = cf.can_id & CAN_SFF_MASK;
-  f->dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
-  f->data.fill(0);
-  std::memcpy(f->data.data(), cf.data, f->dlc);
+  decode(cf, f);
   return CanRead::Frame;
+}
+
+namespace {
+// sockaddr_un for an abstract name: sun_path[0] is NUL, the length counts only the bytes used
+socklen_t abstractAddress(const std::string& name, sockaddr_un* a) {
+  std::memset(a, 0, sizeof(*a));
+  a->sun_family = AF_UNIX;
+  const size_t n = std::min(name.size(), sizeof(a->sun_path) - 1);
+  std::memcpy(a->sun_path + 1, name.data(), n);
+  return static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + n);
+}
+}  // namespace
+
+std::string UnixWireBus::address(const std::string& wire, End end) {
+  return "fuzzy_walker/can/" + wire + (end == End::Host ? "/host" : "/base");
+}
+
+UnixWireBus::UnixWireBus(std::string wire, End end, uint32_t filter_id, uint32_t filter_mask)
+    : wire_(std::move(wire)), end_(end), filter_id_(filter_id), filter_mask_(filter_mask) {}
+
+UnixWireBus::~UnixWireBus() { close(); }
+
+bool UnixWireBus::open(std::string* error) {
+  close();
+  const std::string name = address(wire_, end_);
+  if (wire_.empty() || name.size() + 1 >= sizeof(sockaddr_un::sun_path)) {
+    if (error) *error = "unix wire name empty or too long: \"" + wire_ + "\"";
+    return false;
+  }
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (fd < 0) {
+    if (error) *error = std::string("socket(AF_UNIX): ") + std::strerror(errno);
+    return false;
+  }
+  sockaddr_un a;
+  const socklen_t len = abstractAddress(name, &a);
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), len) < 0) {
+    if (error)
+      *error = "cannot bind @" + name + ": " + std::strerror(errno) +
+               (errno == EADDRINUSE ? " (another process holds this end of the wire)" : "");
+    ::close(fd);
+    return false;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  fd_ = fd;
+  return true;
+}
+
+void UnixWireBus::close() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+bool UnixWireBus::isOpen() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return fd_ >= 0;
+}
+
+bool UnixWireBus::send(const core::CanFrame& f) {
+  struct can_frame cf;
+  if (!encode(f, &cf)) return false;
+  sockaddr_un peer;
+  const socklen_t len = abstractAddress(address(wire_, end_ == End::Host ? End::Base : End::Host), &peer);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (fd_ < 0) return false;
+  // ECONNREFUSED: the other end is not bound (not started, or restarting); EAGAIN: its queue is full
+  return ::sendto(fd_, &cf, sizeof(cf), MSG_NOSIGNAL, reinterpret_cast<sockaddr*>(&peer), len) ==
+         static_cast<ssize_t>(sizeof(cf));
+}
+
+CanRead UnixWireBus::receive(core::CanFrame* f, int timeout_ms, uint32_t*) {
+  int fd;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fd = fd_;
+  }
+  if (fd < 0) return CanRead::Closed;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(std::max(0, timeout_ms));
+  for (;;) {
+    const int left = static_cast<int>(std::max<int64_t>(
+        0, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count()));
+    struct pollfd p{fd, POLLIN, 0};
+    const int r = ::poll(&p, 1, left);
+    if (r == 0) return CanRead::Timeout;
+    if (r < 0) return errno == EINTR ? CanRead::Timeout : CanRead::Closed;
+    if (p.revents & (POLLERR | POLLNVAL)) {
+      close();
+      return CanRead::Closed;
+    }
+    struct can_frame cf;
+    const ssize_t n = ::recv(fd, &cf, sizeof(cf), MSG_DONTWAIT | MSG_TRUNC);
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
+    if (n < 0) {
+      close();
+      return CanRead::Closed;
+    }
+    // a datagram that is not one whole frame (a stray sender on the name) is dropped, not taken as a frame
+    if (n != static_cast<ssize_t>(sizeof(cf)) || (cf.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG))) continue;
+    const uint32_t id = cf.can_id & CAN_SFF_MASK;
+    if ((id & filter_mask_) != (filter_id_ & filter_mask_)) continue;
+    decode(cf, f);
+    return CanRead::Frame;
+  }
 }
 
 std::shared_ptr<InProcessWire> InProcessWire::named(const std::string& name) {

@@ -1,6 +1,7 @@
 // CAN base output for the AgileX Ranger Mini V3: streams 0x111 at a fixed rate from the latest command (zero
 // when it is stale), keeps the base in CAN mode, and turns feedback into odometry, battery, diagnostics and a
-// healthy signal. The link is SocketCAN (can0 on the walker) or an in-process wire (simulator, tests).
+// healthy signal. The link is SocketCAN (can0 on the walker), an in-process wire (simulator, tests) or a wire to
+// a simulated base in another process (benchmark).
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -47,11 +48,12 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string transport, device, wire, spot, spin;
+    std::string transport, device, wire, unix_wire, spot, spin;
     int enable_dlc = 8;
     pnh.param<std::string>("interface", transport, "socketcan");
     pnh.param<std::string>("can_device", device, "can0");
     pnh.param<std::string>("inproc_wire", wire, "ranger");
+    pnh.param<std::string>("unix_wire", unix_wire, "ranger");
     pnh.param<std::string>("spot_turn", spot, "hold");
     pnh.param<std::string>("spin_bytes", spin, "angular");
     pnh.param("enable_dlc", enable_dlc, 8);
@@ -69,13 +71,13 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("realtime_priority", realtime_priority_, 0);  // SCHED_FIFO of the receive thread; 0: normal
     pnh.param<std::string>("odom_frame", odom_frame_, "odom");
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
-    const bool ok = (transport == "socketcan" || transport == "inproc") && (spot == "hold" || spot == "spin") &&
+    const bool ok = (transport == "socketcan" || transport == "inproc" || transport == "unix") && (spot == "hold" || spot == "spin") &&
                     (spin == "angular" || spin == "lateral") && (enable_dlc == 1 || enable_dlc == 8) &&
                     cfg_.cmd_timeout > 0.0 && cfg_.cmd_timeout <= 0.5 && cfg_.feedback_timeout > 0.0 && rate_ >= 20.0 &&
                     rate_ <= 200.0 && reconnect_period_ > 0.0 &&
                     send_delay_ >= 0.0 && send_delay_ < 0.5 / rate_;
     if (!ok) {
-      NODELET_FATAL("ranger_base: bad parameters (interface socketcan|inproc, spot_turn hold|spin, spin_bytes "
+      NODELET_FATAL("ranger_base: bad parameters (interface socketcan|inproc|unix, spot_turn hold|spin, spin_bytes "
                     "angular|lateral, enable_dlc 1|8, 0 < cmd_timeout <= 0.5 s, rate 20-200 Hz, 0 <= send_delay < "
                     "half a period); not starting, "
                     "so the base's own 500 ms timeout stops it");
@@ -84,9 +86,18 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     cfg_.spot_turn = spot == "spin" ? core::SpotTurnPolicy::Spin : core::SpotTurnPolicy::Hold;
     cfg_.spin_bytes = spin == "lateral" ? core::SpinBytes::LateralField : core::SpinBytes::AngularField;
     cfg_.enable_dlc = static_cast<uint8_t>(enable_dlc);
-    if (transport == "socketcan") bus_.reset(new io::SocketCanBus(device));
-    else bus_ = io::InProcessWire::named(wire)->endpoint();
-    link_name_ = transport == "socketcan" ? "socketcan:" + device : "inproc:" + wire;
+    // base/interface and the diagnostics name the link; only "socketcan:..." is a real base to the synthetic
+    // sources' guard (synthetic_guard.py, sim_ft_sensor)
+    if (transport == "socketcan") {
+      bus_.reset(new io::SocketCanBus(device));
+      link_name_ = "socketcan:" + device;
+    } else if (transport == "unix") {
+      bus_.reset(new io::UnixWireBus(unix_wire, io::UnixWireBus::End::Host, 0x200, 0x600));
+      link_name_ = "unix:" + unix_wire;
+    } else {
+      bus_ = io::InProcessWire::named(wire)->endpoint();
+      link_name_ = "inproc:" + wire;
+    }
     driver_.reset(new io::RangerDriver(*bus_, cfg_));
 
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("base/odom", 10);

@@ -1,4 +1,6 @@
-// A simulated Ranger Mini V3 on an in-process CAN wire: it answers the real protocol (0x421, 0x141, 0x111) within
+// A simulated Ranger Mini V3 on an in-process CAN wire (~interface inproc, in ranger_base's manager) or on a wire
+// between processes (~interface unix, in a process of its own: the benchmark runs it niced, apart from the
+// stack's CPU figure): it answers the real protocol (0x421, 0x141, 0x111) within
 // a 5 ms physics step (on ROS time, the simulated clock in a trial) and streams the real feedback (0x211, 0x221,
 // 0x291, 0x361) at 50 Hz of physical time, as the real base does: a simulated clock that stalls stalls the
 // physics, not the CAN feedback, with Double-Ackermann kinematics, the base's
@@ -30,18 +32,29 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string wire;
+    std::string transport, wire, unix_wire;
+    pnh.param<std::string>("interface", transport, "inproc");
     pnh.param<std::string>("inproc_wire", wire, "ranger");
+    pnh.param<std::string>("unix_wire", unix_wire, "ranger");
     pnh.param("max_accel", max_accel_, 1.0);
     pnh.param("max_decel", max_decel_, 4.0);
     pnh.param("max_steer_rate", max_steer_rate_, 2.0);
     pnh.param("pose_rate", pose_rate_, 50.0);  // [Hz] sim/base_pose, the true pose (at most the 200 Hz physics)
-    if (!(max_accel_ > 0.0) || !(max_decel_ > 0.0) || !(max_steer_rate_ > 0.0) || !(pose_rate_ > 0.0)) {
-      NODELET_FATAL("sim_ranger_base: max_accel, max_decel, max_steer_rate and pose_rate must be > 0; not starting");
+    if (!(max_accel_ > 0.0) || !(max_decel_ > 0.0) || !(max_steer_rate_ > 0.0) || !(pose_rate_ > 0.0) ||
+        (transport != "inproc" && transport != "unix")) {
+      NODELET_FATAL("sim_ranger_base: max_accel, max_decel, max_steer_rate and pose_rate must be > 0, interface "
+                    "inproc|unix; not starting");
       return;
     }
-    bus_ = io::InProcessWire::named(wire)->endpoint();
-    bus_->open(nullptr);
+    if (transport == "unix") bus_.reset(new io::UnixWireBus(unix_wire, io::UnixWireBus::End::Base));
+    else bus_ = io::InProcessWire::named(wire)->endpoint();
+    std::string error;
+    if (!bus_->open(&error)) {
+      // a second simulated base on the same wire: refuse rather than answer the host twice
+      NODELET_FATAL("sim_ranger_base: %s; not starting", error.c_str());
+      bus_.reset();
+      return;
+    }
     pose_pub_ = nh.advertise<geometry_msgs::Pose2D>("sim/base_pose", 10);
     rx_pub_ = nh.advertise<CanFrame>("sim/base_rx", 50);  // every frame the host sent, for tests
     fault_sub_ = nh.subscribe("sim/base_fault", 5, &SimRangerBaseNodelet::faultCb, this);

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""RangerBase over the in-process CAN wire against the simulated base: it drives, stops on its own command
+"""RangerBase over the in-process CAN wire (ranger_base_inproc.test), or over the unix wire to the simulated base in
+another process (ranger_base_unix.test), against the simulated base: it drives, stops on its own command
 timeout, reports health, re-enables CAN mode after the base falls to standby, and never forwards NaN; the
 driver's wheel angle in 0x111 is the Double-Ackermann one for the commanded radius, and the simulated base's path
 has the radius that angle gives."""
@@ -42,6 +43,13 @@ class RangerBase(unittest.TestCase):
 
     def speed(self):
         return self.odom.wait_for(lambda m: True, 5.0).twist.twist.linear.x
+
+    def test_base_interface_names_the_link(self):
+        """base/interface says which link ranger_base drives: never "socketcan", which the synthetic sources'
+        guard takes for a real base."""
+        link = rospy.get_param("~link", "inproc:ranger")
+        interface = Collector("base/interface", String)
+        self.assertIsNotNone(interface.wait_for(lambda m: m.data == link, 10.0), "base/interface is not %s" % link)
 
     def test_drive_timeout_health_reenable(self):
         self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 15.0), "base never became healthy")
@@ -128,4 +136,5 @@ class RangerBase(unittest.TestCase):
 
 if __name__ == "__main__":
     rospy.init_node("test_ranger_base")
-    rostest.rosrun("fuzzy_walker", "ranger_base_inproc", RangerBase, sys.argv)
+    rostest.rosrun("fuzzy_walker", "ranger_base_" + rospy.get_param("~link", "inproc:").split(":")[0], RangerBase,
+                   sys.argv)

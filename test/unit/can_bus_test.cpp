@@ -6,7 +6,12 @@
 #include <linux/can.h>
 #include <signal.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
+
+#include <cstddef>
+#include <cstring>
+#include <string>
 
 #include <atomic>
 #include <chrono>
@@ -165,4 +170,87 @@ TEST(SocketCanBus, BusDownAndUpWhileFramesAreSent) {
   EXPECT_GE(closed_seen.load(), 10);
   EXPECT_GE(can.opens, closed_seen.load() + 1);
   EXPECT_FALSE(bus.isOpen());
+}
+
+namespace {
+// a wire name no other test run on this machine uses (abstract names are machine-wide)
+std::string uniqueWire(const char* what) { return std::string(what) + "." + std::to_string(::getpid()); }
+core::CanFrame frame(uint32_t id, uint8_t first) {
+  core::CanFrame f;
+  f.id = id;
+  f.dlc = 8;
+  f.data[0] = first;
+  return f;
+}
+}  // namespace
+
+TEST(UnixWireBus, CarriesFramesBothWaysAndFiltersAtTheHost) {
+  const std::string wire = uniqueWire("both");
+  io::UnixWireBus host(wire, io::UnixWireBus::End::Host, 0x200, 0x600), base(wire, io::UnixWireBus::End::Base);
+  std::string error;
+  ASSERT_TRUE(host.open(&error)) << error;
+  ASSERT_TRUE(base.open(&error)) << error;
+  ASSERT_TRUE(host.send(frame(0x111, 7)));
+  core::CanFrame got;
+  ASSERT_EQ(base.receive(&got, 1000), io::CanRead::Frame);
+  EXPECT_EQ(got.id, 0x111u);
+  EXPECT_EQ(got.data[0], 7);
+  // the base's feedback block reaches the host; an id outside 0x200-0x3FF is filtered out, as SocketCAN's
+  // kernel filter does for SocketCanBus
+  ASSERT_TRUE(base.send(frame(0x421, 1)));
+  ASSERT_TRUE(base.send(frame(0x211, 2)));
+  ASSERT_EQ(host.receive(&got, 1000), io::CanRead::Frame);
+  EXPECT_EQ(got.id, 0x211u);
+  EXPECT_EQ(got.data[0], 2);
+  EXPECT_EQ(host.receive(&got, 20), io::CanRead::Timeout);
+  EXPECT_EQ(base.receive(&got, 0), io::CanRead::Timeout);  // a sender never hears itself
+}
+
+TEST(UnixWireBus, OneHolderPerEndAndNothingDeliveredWithoutAPeer) {
+  const std::string wire = uniqueWire("holder");
+  io::UnixWireBus host(wire, io::UnixWireBus::End::Host), second(wire, io::UnixWireBus::End::Host);
+  std::string error;
+  ASSERT_TRUE(host.open(&error)) << error;
+  EXPECT_FALSE(second.open(&error));
+  EXPECT_NE(error.find("another process holds"), std::string::npos) << error;
+  EXPECT_FALSE(host.send(frame(0x111, 0)));  // no base end bound: the frame is lost, and send says so
+  EXPECT_FALSE(host.send(frame(0x800, 0)));  // not a standard id
+  host.close();
+  EXPECT_FALSE(host.isOpen());
+  EXPECT_EQ(host.receive(nullptr, 0), io::CanRead::Closed);
+  EXPECT_TRUE(second.open(&error)) << error;  // the end is free again once closed
+  io::UnixWireBus empty("", io::UnixWireBus::End::Host);
+  EXPECT_FALSE(empty.open(&error));
+}
+
+TEST(UnixWireBus, DropsDatagramsThatAreNotOneFrame) {
+  const std::string wire = uniqueWire("stray");
+  io::UnixWireBus host(wire, io::UnixWireBus::End::Host);
+  std::string error;
+  ASSERT_TRUE(host.open(&error)) << error;
+  // a stray sender on the host's name: a short datagram, an oversized one, an error frame, then a real frame
+  int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  const std::string name = io::UnixWireBus::address(wire, io::UnixWireBus::End::Host);
+  std::memcpy(a.sun_path + 1, name.data(), name.size());
+  const socklen_t len = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size());
+  char junk[64] = {1, 2, 3};
+  ASSERT_EQ(::sendto(fd, junk, 5, 0, reinterpret_cast<sockaddr*>(&a), len), 5);
+  ASSERT_EQ(::sendto(fd, junk, sizeof(junk), 0, reinterpret_cast<sockaddr*>(&a), len), 64);
+  struct can_frame cf{};
+  cf.can_id = CAN_ERR_FLAG | 0x40;
+  ASSERT_EQ(::sendto(fd, &cf, sizeof(cf), 0, reinterpret_cast<sockaddr*>(&a), len), 16);
+  cf.can_id = 0x291;
+  cf.can_dlc = 2;
+  cf.data[0] = 9;
+  ASSERT_EQ(::sendto(fd, &cf, sizeof(cf), 0, reinterpret_cast<sockaddr*>(&a), len), 16);
+  core::CanFrame got;
+  ASSERT_EQ(host.receive(&got, 1000), io::CanRead::Frame);
+  EXPECT_EQ(got.id, 0x291u);
+  EXPECT_EQ(got.dlc, 2);
+  EXPECT_EQ(got.data[0], 9);
+  EXPECT_EQ(host.receive(&got, 10), io::CanRead::Timeout);
+  ::close(fd);
 }

@@ -1,6 +1,6 @@
 #pragma once
-// A CAN link behind an interface, so the driver runs on SocketCAN (walker, vcan) or on an in-process wire
-// (simulator, tests) unchanged. ROS-free.
+// A CAN link behind an interface, so the driver runs on SocketCAN (walker, vcan), on an in-process wire
+// (simulator, tests) or on a wire between processes (simulator in a process of its own) unchanged. ROS-free.
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -64,6 +64,35 @@ class SocketCanBus : public CanBus {
   mutable std::mutex mutex_;  // held by send() while it writes, and by open()/close() while they change fd_
   int fd_{-1};
   std::atomic<bool> link_lost_{false};  // a send found the interface gone: the owner reopens
+};
+
+/// A wire between two processes on one machine: each end is a Unix datagram socket bound to an abstract name
+/// (`\0fuzzy_walker/can/<wire>/host` or `.../base`), so the simulated base can run in a process of its own (niced,
+/// and out of the stack's CPU figure) and still speak the real frames. One datagram is one `struct can_frame`, as
+/// on SocketCAN. A frame sent while the other end is not bound is lost and send() returns false, as a CAN frame
+/// nobody acknowledges is not delivered; a full receiver drops (the socket is non-blocking), as a full socket does.
+/// The host end applies filter_id/filter_mask in user space, as the kernel filter does on SocketCAN. Only one
+/// process may hold each end: open() fails with the holder named while another one has it. Threading as
+/// SocketCanBus: one owner opens, closes and receives; send() from any thread.
+class UnixWireBus : public CanBus {
+ public:
+  enum class End { Host, Base };
+  UnixWireBus(std::string wire, End end, uint32_t filter_id = 0, uint32_t filter_mask = 0);
+  ~UnixWireBus() override;
+  bool open(std::string* error) override;
+  void close() override;
+  bool isOpen() const override;
+  bool send(const core::CanFrame& frame) override;
+  CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
+  /// The abstract socket name of one end (without the leading NUL), for messages and tests.
+  static std::string address(const std::string& wire, End end);
+
+ private:
+  std::string wire_;
+  End end_;
+  uint32_t filter_id_, filter_mask_;
+  mutable std::mutex mutex_;  // held by send() while it writes, and by open()/close() while they change fd_
+  int fd_{-1};
 };
 
 /// A wire joining any number of in-process endpoints: a frame sent on one arrives at every other one.
