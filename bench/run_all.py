@@ -26,7 +26,8 @@ def run(cmd, **kw):
 # The walker's defaults (walker.launch): the handle stage in FtDriver's thread, ft/handle at ft_handle_rate.
 DEFAULT = "driver_100"
 COLUMNS = [("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
-           ("driver_100", "driver stage, 100 Hz"), ("driver_100_phase", "driver stage, 100 Hz, phase-locked tick"),
+           ("driver_100", "driver stage, 100 Hz"),
+           ("driver_100_nocoalesce", "driver stage, 100 Hz, a read per datagram"), ("driver_100_phase", "driver stage, 100 Hz, phase-locked tick"),
            ("driver_100_standalone", "driver stage, 100 Hz, standalone"),
            ("driver_100_rt", "driver stage, 100 Hz, realtime_priority 20")]
 

@@ -10,7 +10,9 @@ the stack's figures less: the simulated sensor, and the simulated base in a proc
 configuration of CONFIGS runs in turn:
 - old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
 - driver: the handle stage in FtDriver's receive thread (where walker.launch puts it), every sample;
-- driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default);
+- driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default),
+  with FtDriver ~coalesce (about three socket reads per ft/handle window);
+- driver_100_nocoalesce: the same with a socket read per datagram (~coalesce false, as before);
 - driver_100_phase: the same with ranger_base's send tick locked to the commands' phase (~phase_lock);
 - driver_100 standalone: every nodelet in a process of its own (ranger_base stays in the manager);
 - driver_100_rt: the default with walker.launch realtime_priority:=20 (SCHED_FIFO for the manager, the F/T
@@ -59,6 +61,7 @@ LAUNCH = """<launch>
     <arg name="ft_calibration_url" value="http://127.0.0.1:{http}/netftcalapi.xml"/>
     <arg name="standalone" value="{standalone}"/>
     <arg name="ft_handle_in_driver" value="{in_driver}"/><arg name="ft_handle_rate" value="{handle_rate}"/>
+    <arg name="ft_coalesce" value="{coalesce}"/>
     <arg name="realtime_priority" value="{realtime_priority}"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="standalone fuzzy_walker/SimRangerBase" launch-prefix="nice -n 10">
@@ -133,15 +136,18 @@ def graph_pids(launch_pid):
 
 
 # name -> (every nodelet in its own process, handle stage in FtDriver's thread, ft/handle rate [Hz] (0: every
-# sample), ranger_base ~phase_lock[, walker.launch realtime_priority: SCHED_FIFO for the manager, 0 by default])
+# sample), ranger_base ~phase_lock[, walker.launch realtime_priority: SCHED_FIFO for the manager, 0 by default[,
+# FtDriver ~coalesce, walker.launch's default true]])
 CONFIGS = {"old": (False, False, 0.0, False), "driver": (False, True, 0.0, False),
-           "driver_100": (False, True, 100.0, False), "driver_100_phase": (False, True, 100.0, True),
+           "driver_100": (False, True, 100.0, False), "driver_100_nocoalesce": (False, True, 100.0, False, 0, False),
+           "driver_100_phase": (False, True, 100.0, True),
            "driver_100_standalone": (True, True, 100.0, False),
            "driver_100_rt": (False, True, 100.0, False, 20)}
 PROBE_SECONDS = 15.0
 
 
-def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority=0, seconds=60.0, log=None):
+def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority=0, coalesce=True, seconds=60.0,
+               log=None):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
@@ -150,7 +156,7 @@ def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority
                               standalone="true" if standalone else "false", handle_rate=handle_rate,
                               in_driver="true" if in_driver else "false",
                               phase_lock="true" if phase_lock else "false",
-                              realtime_priority=realtime_priority,
+                              realtime_priority=realtime_priority, coalesce="true" if coalesce else "false",
                               wire="bench_%d_%d" % (os.getpid(), port)))  # abstract names are machine-wide
         launch_file = f.name
     proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,

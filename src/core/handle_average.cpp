@@ -2,9 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fuzzy_walker {
 namespace core {
+
+namespace {
+constexpr double kMinCoalesceSleep = 0.001;  // [s] a shorter sleep saves no wake-up at 1 kHz
+}  // namespace
 
 void HandleAverager::add(const HandleSample& s) {
   push_ += s.push;
@@ -48,6 +53,18 @@ bool OutputGate::due(double t) {
   if (t + eps < next_) return false;
   next_ += period_;
   return true;
+}
+
+double OutputGate::nextDue() const {
+  return period_ > 0.0 && started_ ? next_ : std::numeric_limits<double>::quiet_NaN();
+}
+
+double coalesceSleep(double next_due, double now, double margin, double max_sleep) {
+  if (!std::isfinite(next_due) || !std::isfinite(now) || !std::isfinite(margin) || !std::isfinite(max_sleep) ||
+      margin < 0.0 || max_sleep <= 0.0)
+    return 0.0;
+  const double sleep = std::min(next_due - margin - now, max_sleep);
+  return sleep >= kMinCoalesceSleep ? sleep : 0.0;
 }
 
 }  // namespace core

@@ -12,6 +12,7 @@
 
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -62,12 +63,15 @@ class FtDriverNodelet : public nodelet::Nodelet {
     pnh.param("tare_samples", tare_samples_, 100);
     pnh.param("rcvbuf", rcvbuf_, 4 << 20);
     pnh.param("handle_stage", handle_stage_, false);
+    pnh.param("coalesce", coalesce_, true);
+    pnh.param("coalesce_margin", coalesce_margin_, 0.0015);
     if ((mode != "realtime" && mode != "buffered") || (tare_mode != "software" && tare_mode != "host") ||
         decimation_ < 1 || !(timeout_ > 0.0) || !(ft_rate_ > 0.0) || tare_samples_ < 1 || port_ <= 0 || port_ > 65535 ||
         !std::isfinite(cal_.counts_per_force) || !std::isfinite(cal_.counts_per_torque) || cal_.counts_per_force < 0 ||
-        cal_.counts_per_torque < 0) {
+        cal_.counts_per_torque < 0 || !(coalesce_margin_ >= 0.0005 && coalesce_margin_ <= 0.01)) {
       NODELET_FATAL("ft_driver: bad parameters (mode realtime|buffered, tare_mode software|host, decimation >= 1, "
-                    "timeout > 0 s, ft_rate > 0 Hz, counts_per_* >= 0); not starting: ft/healthy stays false");
+                    "timeout > 0 s, ft_rate > 0 Hz, counts_per_* >= 0, coalesce_margin 0.0005-0.01 s); not starting: "
+                    "ft/healthy stays false");
       return;
     }
     start_command_ = mode == "buffered" ? rdt::kStartBuffered : rdt::kStartRealtime;
@@ -84,6 +88,12 @@ class FtDriverNodelet : public nodelet::Nodelet {
         stage_.reset();
         return;
       }
+    }
+    // Waking once per ft/handle window rather than once per datagram needs the samples' stamps on the clock this
+    // thread sleeps by: the wall clock. Under a simulated clock, whose pace differs from the wall's, it is off.
+    if (coalesce_ && (!stage_ || ros::Time::isSimTime())) {
+      NODELET_INFO("ft_driver: ~coalesce off (%s)", stage_ ? "simulated clock" : "no handle stage in this thread");
+      coalesce_ = false;
     }
     if (!openSocket()) return;
     pub_ = nh.advertise<geometry_msgs::WrenchStamped>("ft/raw", 200);
@@ -174,13 +184,28 @@ class FtDriverNodelet : public nodelet::Nodelet {
           clock_.newest(newest, received);
         }
         for (const rdt::Record& r : records) handle(r, received, arrived);
+        ++reads_;
       }
       const double now_health = monoNow();
       if (now_health - last_health_ >= kHealthPeriod || now_health < last_health_) {
         last_health_ = now_health;
         healthTick();
       }
+      if (got > 0 && coalesce_) coalesce();
     }
+  }
+
+  // ~coalesce: after a read, sleep until coalesce_margin before the sample that closes the current ft/handle
+  // window is due, at most one window (and 10 ms, so the silence watchdog still judges within timeout + 10 ms).
+  // The datagrams in between wait in the socket (rcvbuf) and are read in one recvmmsg; the closing sample is
+  // then read as it arrives, by the poll, so a command's data is no older. At 1 kHz and 100 Hz this is about
+  // three reads a window instead of ten.
+  void coalesce() {
+    // the due stamp is at most one window past the newest sample, so the sleep is at most a window
+    const double sleep = core::coalesceSleep(stage_->nextDue(), wallNow(), coalesce_margin_, kMaxCoalesceSleep);
+    if (sleep <= 0.0) return;
+    ++coalesced_;
+    std::this_thread::sleep_for(std::chrono::duration<double>(sleep));
   }
 
   // received: ROS time (for the stamp); arrived: the monotonic clock (for the silence watchdog)
@@ -293,6 +318,8 @@ class FtDriverNodelet : public nodelet::Nodelet {
       d.add("stream_restarts", tracker_.restarts());
     }
     d.add("malformed_packets", malformed_.load());
+    d.add("socket_reads", reads_.load());  // wake-ups that read data; with ~coalesce about 3 per ft/handle message
+    d.add("coalesced_sleeps", coalesced_.load());
     d.addf("status_word", "0x%08x", status);
     std::string bits;
     for (const std::string& b : rdt::statusBitNames(status)) bits += (bits.empty() ? "" : ", ") + b;
@@ -312,7 +339,10 @@ class FtDriverNodelet : public nodelet::Nodelet {
   std::mutex tracker_mutex_;
   std::atomic<uint32_t> status_{0};
   std::atomic<double> last_record_{-1e9};
-  std::atomic<unsigned long> records_{0}, published_{0}, malformed_{0};
+  std::atomic<unsigned long> records_{0}, published_{0}, malformed_{0}, reads_{0}, coalesced_{0};
+  bool coalesce_{true};
+  double coalesce_margin_{0.0015};  // [s]
+  static constexpr double kMaxCoalesceSleep = 0.01;  // [s]
   unsigned long decimation_count_{0}, last_records_{0};
   bool have_healthy_{false}, last_healthy_{false};
   double last_diag_{0}, last_heartbeat_{-1e9};

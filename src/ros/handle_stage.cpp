@@ -100,6 +100,11 @@ bool HandleStage::haveGeometry(const std::string& sensor_frame) {
   return true;
 }
 
+double HandleStage::nextDue() {
+  boost::recursive_mutex::scoped_lock lock(mutex_);  // reconfigure may change the rate
+  return gate_.nextDue();
+}
+
 bool HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame) {
   boost::recursive_mutex::scoped_lock lock(mutex_);
   const bool geometry = haveGeometry(frame);

@@ -2,7 +2,9 @@
 """The handle stage in FtDriver's receive thread: ft/handle at ~handle_rate (100 Hz) on the sensor's sample clock
 with no FtInput nodelet in the graph; the stage keeps its name (its reconfigure server and ft/tare under
 ft_input); ft/raw comes at the sensor's rate once someone subscribes; ft/receipts, once subscribed, lists exactly
-the samples that closed an ft/handle message, each read after its sample time, in batches."""
+the samples that closed an ft/handle message, each read after its sample time, in batches; with ~coalesce (the
+default) the receive thread reads its socket a few times per ft/handle window, not once per datagram, and still
+reads each window's closing sample as it arrives."""
 import sys
 import time
 import unittest
@@ -12,6 +14,7 @@ import rospy
 import rostest
 from dynamic_reconfigure.client import Client
 from fuzzy_walker.msg import HandleInput, SampleReceipts
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from std_srvs.srv import Trigger
 
@@ -66,11 +69,33 @@ class DriverHandle(unittest.TestCase):
         self.assertEqual(sorted(inner - set(got)), [], "ft/handle stamps without a receipt")
         self.assertEqual(sorted(s for s in got if lo <= s <= hi and s not in inner), [],
                          "receipts for samples that closed no ft/handle message")
-        lags = [r.to_sec() - s * 1e-9 for s, r in got.items()]
-        print("receipt after the sample time: %.6f to %.6f s" % (min(lags), max(lags)))
+        lags = sorted(r.to_sec() - s * 1e-9 for s, r in got.items())
+        print("receipt after the sample time: %.6f to %.6f s, median %.6f" % (lags[0], lags[-1], lags[len(lags) // 2]))
         for lag in lags:
             self.assertTrue(-0.001 < lag < 1.0, "receipt %.6f s after its sample time" % lag)
+        # the closing samples are read as they arrive, not at the end of a sleep through them (a window is 10 ms)
+        self.assertLess(lags[len(lags) // 2], 0.004)
         receipts.sub.unregister()
+
+        # ~coalesce: from the driver's diagnostics, socket reads against records over a few seconds
+        diag = Collector("/diagnostics", DiagnosticArray)
+
+        def counters(a):
+            for st in a.status:
+                v = {x.key: x.value for x in st.values}
+                if "socket_reads" in v:
+                    return int(v["records"]), int(v["socket_reads"]), int(v["coalesced_sleeps"])
+            return None
+        first = diag.wait_for(lambda a: counters(a) is not None, 5.0)
+        self.assertIsNotNone(first, "no ft_driver diagnostics with socket_reads")
+        t0 = time.time()
+        last = diag.wait_for(lambda a: counters(a) is not None and time.time() - t0 > 3.0, 8.0)
+        self.assertIsNotNone(last)
+        (r0, n0, c0), (r1, n1, c1) = counters(first), counters(last)
+        print("coalescing: %d records, %d socket reads, %d sleeps" % (r1 - r0, n1 - n0, c1 - c0))
+        self.assertGreater(r1 - r0, 1000)  # diagnostics come at 1 Hz: at least two seconds of 1 kHz
+        self.assertGreater(c1 - c0, 0.05 * (r1 - r0))  # about one per 10 ms window, a tenth of the records
+        self.assertLess(n1 - n0, 0.6 * (r1 - r0))  # a read per datagram would be one per record here
 
         # ft/raw once subscribed: every record
         raw = Collector("ft/raw", WrenchStamped)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "fuzzy_walker/core/handle_average.h"
@@ -133,4 +134,33 @@ TEST(HandleAverager, TracksATwoHertzTwistBetterThanPointSampling) {
               rms[0], rms[1], rms[2]);
   EXPECT_LT(rms[1], 0.5 * rms[0]);
   EXPECT_LT(rms[2], rms[0]);
+}
+
+TEST(OutputGate, NextDueIsTheStampThatClosesTheWindow) {
+  fuzzy_walker::core::OutputGate gate;
+  ASSERT_TRUE(gate.configure(100.0));
+  EXPECT_TRUE(std::isnan(gate.nextDue()));  // nothing seen yet
+  EXPECT_TRUE(gate.due(5.000));
+  EXPECT_NEAR(gate.nextDue(), 5.010, 1e-12);
+  EXPECT_FALSE(gate.due(5.004));
+  EXPECT_NEAR(gate.nextDue(), 5.010, 1e-12);
+  EXPECT_TRUE(gate.due(5.010));
+  EXPECT_NEAR(gate.nextDue(), 5.020, 1e-12);
+  ASSERT_TRUE(gate.configure(0.0));
+  EXPECT_TRUE(std::isnan(gate.nextDue()));  // every sample closes a window: nothing to wait for
+}
+
+TEST(CoalesceSleep, UntilMarginBeforeTheClosingSampleAndNeverLonger) {
+  // 1 kHz samples, a window closing at 10.010 s: after the sample of 10.002 the thread may sleep until 10.0085
+  EXPECT_NEAR(fuzzy_walker::core::coalesceSleep(10.010, 10.002, 0.0015, 0.010), 0.0065, 1e-12);
+  EXPECT_NEAR(fuzzy_walker::core::coalesceSleep(10.050, 10.002, 0.0015, 0.010), 0.010, 1e-12);  // capped
+  EXPECT_EQ(fuzzy_walker::core::coalesceSleep(10.010, 10.0080, 0.0015, 0.010), 0.0);  // under a millisecond: read on
+  EXPECT_EQ(fuzzy_walker::core::coalesceSleep(10.010, 10.0095, 0.0015, 0.010), 0.0);  // already within the margin
+  EXPECT_EQ(fuzzy_walker::core::coalesceSleep(10.010, 10.020, 0.0015, 0.010), 0.0);   // the closing sample is late
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(fuzzy_walker::core::coalesceSleep(nan, 10.0, 0.0015, 0.010), 0.0);  // no window (rate 0, or not started)
+  EXPECT_EQ(fuzzy_walker::core::coalesceSleep(10.010, nan, 0.0015, 0.010), 0.0);
+  EXPECT_EQ(fuzzy_walker::core::coalesceSleep(10.010, 10.002, -0.001, 0.010), 0.0);
+  EXPECT_EQ(fuzzy_walker::core::coalesceSleep(10.010, 10.002, 0.0015, 0.0), 0.0);
+  EXPECT_EQ(fuzzy_walker::core::coalesceSleep(10.010, 10.002, 0.0015, std::numeric_limits<double>::infinity()), 0.0);
 }

@@ -37,11 +37,21 @@ class OutputGate {
   /// Whether the sample stamped t closes the current window. The first sample does; a stamp that goes back, or
   /// one more than a period past the due time (a gap in the stream), restarts the schedule from itself.
   bool due(double t);
+  /// The stamp [s] at or after which the next sample closes the window; NaN before the first sample and at rate 0
+  /// (every sample closes one).
+  double nextDue() const;
 
  private:
   double period_{0}, next_{0};
   bool started_{false};
 };
+
+/// How long [s] a receive thread may sleep, now [s], before it reads its socket again, so that it wakes once per
+/// output window instead of once per datagram and still reads the sample that closes the window as soon as it
+/// arrives: until `margin` before next_due (OutputGate::nextDue, on the same clock as now), at most max_sleep.
+/// 0 (do not sleep) when next_due is not finite, when less than a millisecond would be slept, or for absurd
+/// arguments. The samples in between wait in the socket and are read together; their mean is the same.
+double coalesceSleep(double next_due, double now, double margin, double max_sleep);
 
 }  // namespace core
 }  // namespace fuzzy_walker

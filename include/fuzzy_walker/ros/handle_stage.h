@@ -36,6 +36,9 @@ class HandleStage {
   /// any one thread while reconfigure and ft/tare run on the callback queue. True when this sample closed an
   /// ft/handle message (its stamp is the message's).
   bool process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame);
+  /// The sample stamp [s] at or after which the next ft/handle message is due (core::OutputGate::nextDue); NaN at
+  /// handle_rate 0 and before the first sample.
+  double nextDue();
 
  private:
   static int axisIndex(const std::string& a);
