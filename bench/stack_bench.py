@@ -11,7 +11,7 @@ configuration of CONFIGS runs in turn:
 - old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
 - driver: the handle stage in FtDriver's receive thread (where walker.launch puts it), every sample;
 - driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default),
-  with FtDriver ~coalesce (about three socket reads per ft/handle window);
+  with FtDriver ~coalesce (about four socket reads per ft/handle window);
 - driver_100_nocoalesce: the same with a socket read per datagram (~coalesce false, as before);
 - driver_100_phase: the same with ranger_base's send tick locked to the commands' phase (~phase_lock);
 - driver_100 standalone: every nodelet in a process of its own (ranger_base stays in the manager);

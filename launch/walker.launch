@@ -42,7 +42,7 @@
   <arg name="ft_calibration_url" default="http://$(arg ft_address)/netftcalapi.xml"/>
   <arg name="ft_mode" default="realtime" doc="RDT streaming: realtime (0x0002) or buffered (0x0003)"/>
   <arg name="ft_handle_in_driver" default="true" doc="with ft_source:=driver: the handle stage runs in FtDriver's receive thread (no FtInput nodelet, one hop less); false: FtInput on ft/raw"/>
-  <arg name="ft_coalesce" default="true" doc="with the handle stage in FtDriver's thread: it reads the socket about three times per ft/handle window instead of once per datagram (FtDriver ~coalesce; off under a simulated clock)"/>
+  <arg name="ft_coalesce" default="true" doc="with the handle stage in FtDriver's thread: it reads the socket about four times per ft/handle window instead of once per datagram (FtDriver ~coalesce; off under a simulated clock)"/>
   <arg name="ft_handle_rate" default="100" doc="[Hz] ft/handle rate: 30-2000 as the mean of the samples in between (the handle stage's ~handle_rate; 100 by default: the controllers step at 50 Hz), or 0 every F/T sample"/>
   <arg name="base_interface" default="socketcan" doc="socketcan (the real base on can_device), inproc (simulator, hardware-in-the-loop test) or unix (simulated base in another process, bench/)"/>
   <arg name="can_device" default="can0" doc="SocketCAN interface of the Ranger Mini V3"/>

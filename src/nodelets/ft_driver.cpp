@@ -199,7 +199,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
   // window is due, at most one window (and 10 ms, so the silence watchdog still judges within timeout + 10 ms).
   // The datagrams in between wait in the socket (rcvbuf) and are read in one recvmmsg; the closing sample is
   // then read as it arrives, by the poll, so a command's data is no older. At 1 kHz and 100 Hz this is about
-  // three reads a window instead of ten.
+  // four reads a window instead of ten (ft_driver_handle.test: 800 for 2,000 records).
   void coalesce() {
     // the due stamp is at most one window past the newest sample, so the sleep is at most a window
     const double sleep = core::coalesceSleep(stage_->nextDue(), wallNow(), coalesce_margin_, kMaxCoalesceSleep);
@@ -318,7 +318,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
       d.add("stream_restarts", tracker_.restarts());
     }
     d.add("malformed_packets", malformed_.load());
-    d.add("socket_reads", reads_.load());  // wake-ups that read data; with ~coalesce about 3 per ft/handle message
+    d.add("socket_reads", reads_.load());  // wake-ups that read data; with ~coalesce about 4 per ft/handle message
     d.add("coalesced_sleeps", coalesced_.load());
     d.addf("status_word", "0x%08x", status);
     std::string bits;

@@ -221,6 +221,11 @@ TEST(UnixWireBus, OneHolderPerEndAndNothingDeliveredWithoutAPeer) {
   EXPECT_TRUE(second.open(&error)) << error;  // the end is free again once closed
   io::UnixWireBus empty("", io::UnixWireBus::End::Host);
   EXPECT_FALSE(empty.open(&error));
+  io::UnixWireBus long_name(std::string(200, 'x'), io::UnixWireBus::End::Host);  // past sun_path's 108 bytes
+  error.clear();
+  EXPECT_FALSE(long_name.open(&error));
+  EXPECT_NE(error.find("too long"), std::string::npos) << error;
+  EXPECT_FALSE(long_name.send(frame(0x111, 0)));
 }
 
 TEST(UnixWireBus, DropsDatagramsThatAreNotOneFrame) {
