@@ -98,6 +98,7 @@ fw_warnings(${PROJECT_NAME}_io)
 add_library(${PROJECT_NAME}_nodelets
   src/nodelets/conversions.cpp
   src/ros/handle_stage.cpp
+  src/ros/callback_thread.cpp
   src/nodelets/ft_input.cpp
   src/nodelets/keypoint_input.cpp
   src/nodelets/abduction_estimator.cpp

@@ -57,6 +57,12 @@ target_link_libraries(${PROJECT_NAME}_cfg_test ${PROJECT_NAME}_core ${catkin_LIB
 fw_warnings(${PROJECT_NAME}_cfg_test)
 list(APPEND FW_EXPECTED_RESULTS gtest-${PROJECT_NAME}_cfg_test.xml)
 
+# the ROS side's own helpers that need roscpp but no master (the control path's callback threads)
+catkin_add_gtest(${PROJECT_NAME}_ros_test test/unit/main.cpp test/unit/callback_thread_test.cpp src/ros/callback_thread.cpp)
+target_link_libraries(${PROJECT_NAME}_ros_test ${catkin_LIBRARIES} pthread)
+fw_warnings(${PROJECT_NAME}_ros_test)
+list(APPEND FW_EXPECTED_RESULTS gtest-${PROJECT_NAME}_ros_test.xml)
+
 # driver probe run inside the CAN test VM against vcan0 (test/python/test_can_vm.py)
 add_executable(ranger_vm_probe test/can_vm/ranger_vm_probe.cpp)
 target_link_libraries(ranger_vm_probe ${PROJECT_NAME}_io)

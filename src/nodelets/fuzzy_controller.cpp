@@ -14,6 +14,9 @@
 namespace fuzzy_walker {
 
 class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
+ public:
+  ~FuzzyControllerNodelet() override { stopControl(); }  // complete() reads abduction_ from the control thread
+
  private:
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();

@@ -28,6 +28,7 @@
 #include "fuzzy_walker/io/ranger_driver.h"
 #include "fuzzy_walker/io/realtime.h"
 #include "fuzzy_walker/core/step_scheduler.h"
+#include "fuzzy_walker/ros/callback_thread.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 
 namespace fuzzy_walker {
@@ -35,6 +36,7 @@ namespace fuzzy_walker {
 class RangerBaseNodelet : public nodelet::Nodelet {
  public:
   ~RangerBaseNodelet() override {
+    control_.stop();  // no send tick after the stop frame below
     running_ = false;
     if (rx_.joinable()) rx_.join();
     if (driver_ && bus_ && bus_->isOpen()) {  // leave the base with an explicit stop, not a stale command
@@ -119,7 +121,13 @@ class RangerBaseNodelet : public nodelet::Nodelet {
       synthetic_sub_ = nh.subscribe("sim/synthetic_source", 10, &RangerBaseNodelet::syntheticCb, this);
       driver_->holdUntil(now() + kStartHold);  // time for a latched announcement to reach us before any motion
     }
-    cmd_sub_ = nh.subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
+    // The commands and the send tick run on a thread of the driver's own (callback_thread.h): the 0x111 stream
+    // does not wait behind other nodelets' callbacks in the manager's pool. The battery, diagnostics and the
+    // synthetic-source guard stay on the nodelet's queue; what both reach is the driver (locked) and the timing
+    // (timing_mutex_).
+    control_.start("fw_base_send");
+    ros::NodeHandle control_nh = control_.handle(nh);
+    cmd_sub_ = control_nh.subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     running_ = true;
     rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
     // With ~phase_lock the send tick's phase follows the commands' (core::SendPhase): each 0x111 goes out
@@ -127,7 +135,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     // the period. Without it the SendPhase is disabled and the timer is never re-armed.
     phase_ = core::SendPhase(1.0 / rate_, phase_lock_ ? send_delay_ : -1.0);
     // the base watchdog stays strict: a late tick counts its lateness (the base is the last line)
-    timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    timer_.start(control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     slow_timer_.start(nh, 0.1, [this](double /*lateness*/) { slowTick(); });
   }
 
@@ -308,6 +316,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   }
 
   static constexpr double kStartHold = 1.0;  // [s]
+  CallbackThread control_;  // first, so it is destroyed last: the subscription and the timer on it go before it
   io::RangerDriverConfig cfg_;
   std::unique_ptr<io::CanBus> bus_;
   std::unique_ptr<io::RangerDriver> driver_;

@@ -26,11 +26,15 @@
 #include "fuzzy_walker/core/safety.h"
 #include "fuzzy_walker/core/step_scheduler.h"
 #include "fuzzy_walker/ros/conversions.h"
+#include "fuzzy_walker/ros/callback_thread.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 
 namespace fuzzy_walker {
 
 class SafetySupervisorNodelet : public nodelet::Nodelet {
+ public:
+  ~SafetySupervisorNodelet() override { control_.stop(); }  // before anything its callbacks touch goes
+
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -51,8 +55,13 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     state_pub_ = nh.advertise<SafetyState>("safety/state", 10, true);
     server_ = std::make_shared<dynamic_reconfigure::Server<SafetyConfig>>(config_mutex_, pnh);
     server_->setCallback([this](SafetyConfig& c, uint32_t) { reconfigure(c); });
-    cmd_sub_ = nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
-    subs_.push_back(nh.subscribe("ft/handle", 20, &SafetySupervisorNodelet::handleCb, this, ros::TransportHints().tcpNoDelay()));
+    // The commands, the handle samples (in their order, as before) and the watchdog tick run on a thread of the
+    // supervisor's own (callback_thread.h); the health, vision and e-stop inputs stay on the nodelet's queue.
+    // Every callback takes config_mutex_.
+    control_.start("fw_supervisor");
+    ros::NodeHandle control_nh = control_.handle(nh);
+    cmd_sub_ = control_nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
+    subs_.push_back(control_nh.subscribe("ft/handle", 20, &SafetySupervisorNodelet::handleCb, this, ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<std_msgs::Bool>("ft/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
       boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.ft_healthy = m->data;
@@ -74,7 +83,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this, ros::TransportHints().tcpNoDelay()));
     engage_srv_ = nh.advertiseService("safety/engage_estop", &SafetySupervisorNodelet::engage, this);
     release_srv_ = nh.advertiseService("safety/release_estop", &SafetySupervisorNodelet::release, this);
-    timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    timer_.start(control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     // the Safety entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("safety");
@@ -250,6 +259,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     last_reason_ = out.reason;
   }
 
+  CallbackThread control_;  // first, so it is destroyed last: the subscriptions and the timer on it go before it
   core::SafetySupervisor supervisor_;
   core::SafetyParams ceiling_;
   core::SafetyInputs in_;

@@ -17,6 +17,7 @@
 #include "fuzzy_walker/core/reconfigure_guard.h"
 #include "fuzzy_walker/core/step_scheduler.h"
 #include "fuzzy_walker/core/walker_controller.h"
+#include "fuzzy_walker/ros/callback_thread.h"
 #include "fuzzy_walker/ros/conversions.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 
@@ -24,7 +25,13 @@ namespace fuzzy_walker {
 
 template <class Config>
 class ControllerNodelet : public nodelet::Nodelet {
+ public:
+  ~ControllerNodelet() override { control_.stop(); }
+
  protected:
+  /// No handle sample or tick runs after this returns. A derived class whose complete() reads its own members
+  /// calls it first in its destructor: the control thread would otherwise run on while they are destroyed.
+  void stopControl() { control_.stop(); }
   /// Builds the core configuration from `c`; false with the reason if it is inconsistent.
   virtual bool apply(const Config& c, std::string* why) = 0;
   /// Adds what the derived controller knows (e.g. the abduction) to the input of this period.
@@ -55,6 +62,10 @@ class ControllerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s: rate must be in [1, 1000] Hz and handle_timeout > 0 s; not starting", getName().c_str());
       return;
     }
+    // ft/handle and the watchdog tick run on a thread of the controller's own (callback_thread.h); the other
+    // callbacks stay on the nodelet's queue, and every callback takes config_mutex_
+    control_.start("fw_" + shortName());
+    control_nh_ = control_.handle(nh);
     if (lazy()) {
       // the connection callbacks run on this nodelet's queue, like the samples' and the ticks'
       ros::SubscriberStatusCallback changed = [this](const ros::SingleSubscriberPublisher&) { updateActive(); };
@@ -77,27 +88,31 @@ class ControllerNodelet : public nodelet::Nodelet {
   // From rest: a new scheduler and stall clock, no sample, the laws reset; then the input and the watchdog.
   void activate() {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);  // an input callback may be running
-    ros::NodeHandle& nh = getNodeHandle();
     scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::PerPeriod));
     // the watchdog timer runs every period, so a gap of two is this process not running (core::StallClock)
     stall_.reset(new core::StallClock(2.0 / rate_));
     handle_.reset();
     controller_.reset();
-    handle_sub_ = nh.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
-    timer_.start(nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    handle_sub_ = control_nh_.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
+    timer_.start(control_nh_, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     active_ = true;
   }
 
-  // lazy(): running while someone reads the command or the state
+  // lazy(): running while someone reads the command or the state. The connection callbacks run one at a time on
+  // the nodelet's queue, so only they change active_ and the subscription.
   void updateActive() {
-    boost::recursive_mutex::scoped_lock lock(config_mutex_);
     const bool wanted = cmd_pub_.getNumSubscribers() + state_pub_.getNumSubscribers() > 0;
     if (wanted && !active_) {
       activate();
     } else if (!wanted && active_) {
+      {
+        boost::recursive_mutex::scoped_lock lock(config_mutex_);
+        active_ = false;  // a sample or tick already queued does nothing
+      }
+      // Outside the lock: shutting down waits for a callback in progress on the control thread, which may be
+      // waiting for config_mutex_.
       handle_sub_.shutdown();
       timer_.stop();
-      active_ = false;
     }
   }
 
@@ -142,6 +157,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   // The F/T sample nearest each control instant runs the step at once (core::StepScheduler, per period).
   void handleCb(const HandleInput::ConstPtr& msg) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    if (!active_) return;
     handle_ = msg;
     const double now = guardNow();
     handle_received_ = now;
@@ -153,6 +169,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   // commands zero), so the base keeps getting commands at the configured rate.
   void tick(double lateness) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    if (!active_) return;
     const double now = guardNow();
     markCallback(now);
     if (scheduler_->onTimer(now)) step(now, lateness);
@@ -219,6 +236,16 @@ class ControllerNodelet : public nodelet::Nodelet {
   boost::recursive_mutex config_mutex_;
 
  private:
+  /// "fw_<nodelet name>", cut to the 15 characters a thread name has
+  std::string shortName() const {
+    std::string n = getName();
+    n = n.substr(n.find_last_of('/') + 1);
+    return n.substr(0, 12);
+  }
+
+  // first, so it is destroyed last: the subscription and the timer on its queue go before it
+  CallbackThread control_;
+  ros::NodeHandle control_nh_;
   std::shared_ptr<dynamic_reconfigure::Server<Config>> server_;
   core::ReconfigureGuard<Config> guard_{Config::__getDefault__()};
   std::unique_ptr<core::StepScheduler> scheduler_;

@@ -1,0 +1,52 @@
+#pragma once
+// A callback queue served by a thread of its own, for the control path (ft/handle -> controller -> cmd/vel ->
+// supervisor -> cmd/safe -> ranger_base and their watchdog ticks).
+//
+// Why: in nodelet's manager a message for a nodelet goes to the manager's queue thread, which hands it to one of
+// the worker threads: two thread wake-ups per hop, and the workers are shared with everything else in the
+// manager (the skeleton chain, the viz, diagnostics, reconfigure). On a callback queue with its own thread the
+// publisher's enqueue wakes the one thread that runs the callback. The control path has three hops, so it wakes
+// three threads per command instead of six, and no other nodelet's callback can hold it up.
+//
+// Callbacks on one CallbackThread run one at a time and in order, as on a nodelet's single-threaded queue. A
+// nodelet that also keeps callbacks on its ordinary queue must guard what both touch (the nodelets here take
+// their config mutex in every callback).
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <atomic>
+#include <string>
+#include <thread>
+
+namespace fuzzy_walker {
+
+class CallbackThread {
+ public:
+  CallbackThread() = default;
+  CallbackThread(const CallbackThread&) = delete;
+  CallbackThread& operator=(const CallbackThread&) = delete;
+  ~CallbackThread() { stop(); }
+
+  /// Starts the thread; `name` (at most 15 characters) is what top -H and /proc/<pid>/task/*/comm show.
+  void start(const std::string& name);
+  /// `nh` with its subscriptions, timers and services served by this thread.
+  ros::NodeHandle handle(const ros::NodeHandle& nh) {
+    ros::NodeHandle h(nh);
+    h.setCallbackQueue(&queue_);
+    return h;
+  }
+  /// No callback of this queue runs after this returns: the thread finishes the callbacks it has already taken
+  /// (the one in progress and those queued with it), then ends, and what is queued later never runs.
+  /// Idempotent. Call it before anything a callback touches is destroyed; the queue itself lives until the
+  /// destructor, so the subscriptions and timers on it can still be shut down after stop().
+  void stop();
+  bool running() const { return running_; }
+  ros::CallbackQueue* queue() { return &queue_; }
+
+ private:
+  ros::CallbackQueue queue_;
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+}  // namespace fuzzy_walker
