@@ -6,7 +6,9 @@ its own ROS master with the simulated Axia80 streaming real-time RDT at 1 kHz (o
 FtDriver nodelet, a 30 Hz BODY_18 skeleton from this script, and the RangerBase nodelet writing 0x111 at
 50 Hz. The simulators run at nice 10, below the stack, so that on two shared cores their own stalls disturb
 the stack's figures less: the simulated sensor, and the simulated base in a process of its own on the unix wire
-(io::UnixWireBus, one datagram per frame as on SocketCAN), so that neither is counted with the stack. Each
+(io::UnixWireBus, one datagram per frame as on SocketCAN), so that neither is counted with the stack. This
+script (the skeleton source and the meter) lowers itself to nice 10 too once it has started the graph: its
+figures are the stack's own stamps and clock readings, so it need not compete with the stack for a core. Each
 configuration of CONFIGS runs in turn:
 - old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
 - driver: the handle stage in FtDriver's receive thread (where walker.launch puts it), every sample;
@@ -173,6 +175,17 @@ def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority
         os.unlink(launch_file)
 
 
+def below_the_stack():
+    """This script (the skeleton source and the meter) at nice 10 like the simulators, every thread of it: Linux
+    keeps a nice value per thread, and threads made later inherit their creator's. Its figures are the stack's
+    own stamps and clock readings, so its wake-ups need not compete with the stack's."""
+    for tid in os.listdir("/proc/self/task"):
+        try:
+            os.setpriority(os.PRIO_PROCESS, int(tid), max(os.getpriority(os.PRIO_PROCESS, int(tid)), 10))
+        except (ProcessLookupError, PermissionError):
+            pass  # a thread that ended meanwhile
+
+
 def measure(proc, seconds):
     import rosgraph
     import rospy
@@ -203,6 +216,7 @@ def measure(proc, seconds):
         skel_pub.publish(m)
 
     timer = rospy.Timer(rospy.Duration(1.0 / 30.0), skeleton)
+    below_the_stack()
     # warm up: the driver fetches calibration, the base enters CAN mode, the walker starts moving
     deadline = time.monotonic() + 40.0
     while time.monotonic() < deadline and not [t for t in timings if t.arrival_latency < 0.05]:
