@@ -135,7 +135,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     // the period. Without it the SendPhase is disabled and the timer is never re-armed.
     phase_ = core::SendPhase(1.0 / rate_, phase_lock_ ? send_delay_ : -1.0);
     // the base watchdog stays strict: a late tick counts its lateness (the base is the last line)
-    timer_.start(control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    timer_.start(control_, control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     slow_timer_.start(nh, 0.1, [this](double /*lateness*/) { slowTick(); });
   }
 

@@ -83,7 +83,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this, ros::TransportHints().tcpNoDelay()));
     engage_srv_ = nh.advertiseService("safety/engage_estop", &SafetySupervisorNodelet::engage, this);
     release_srv_ = nh.advertiseService("safety/release_estop", &SafetySupervisorNodelet::release, this);
-    timer_.start(control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    timer_.start(control_, control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     // the Safety entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("safety");

@@ -2,16 +2,84 @@
 
 #include <pthread.h>
 
+#include <algorithm>
+#include <boost/make_shared.hpp>
+
 namespace fuzzy_walker {
+namespace {
+
+constexpr double kIdleWait = 0.1;  // [s] the longest wait: how long stop() may wait for the thread
+
+struct Nothing : ros::CallbackInterface {
+  CallResult call() override { return Success; }
+};
+
+std::chrono::steady_clock::duration seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
 
 void CallbackThread::start(const std::string& name) {
   if (running_) return;
   running_ = true;
-  thread_ = std::thread([this] {
-    // The timeout only bounds how long stop() waits: an enqueue wakes the thread at once.
-    while (running_) queue_.callAvailable(ros::WallDuration(0.1));
-  });
+  thread_ = std::thread([this] { loop(); });
   pthread_setname_np(thread_.native_handle(), name.substr(0, 15).c_str());
+}
+
+void CallbackThread::loop() {
+  while (running_) {
+    std::function<void(double)> tick;
+    double lateness = 0.0, wait = kIdleWait;
+    {
+      std::lock_guard<std::mutex> lock(periodic_mutex_);
+      if (tick_) {
+        const Clock::time_point now = Clock::now();
+        if (now >= due_) {
+          lateness = std::chrono::duration<double>(now - due_).count();
+          due_ += period_;
+          if (due_ <= now) due_ = now + period_;  // a period or more behind: no burst of missed ticks
+          tick = tick_;
+        } else {
+          wait = std::min(wait, std::chrono::duration<double>(due_ - now).count());
+        }
+      }
+    }
+    if (tick) {
+      tick(lateness);
+      continue;
+    }
+    // Returns as soon as a callback is queued (and has run it), or after `wait`. roscpp waits on a condition
+    // variable with a relative timeout (monotonic); the schedule is judged on steady_clock above either way,
+    // so an early or late return only costs one more pass.
+    queue_.callAvailable(ros::WallDuration(wait));
+  }
+}
+
+void CallbackThread::wake() { queue_.addCallback(boost::make_shared<Nothing>(), 0); }
+
+void CallbackThread::startPeriodic(double period, std::function<void(double)> tick) {
+  {
+    std::lock_guard<std::mutex> lock(periodic_mutex_);
+    period_ = seconds(period);
+    due_ = Clock::now() + period_;
+    tick_ = std::move(tick);
+  }
+  wake();
+}
+
+void CallbackThread::rearmPeriodic(double delay) {
+  {
+    std::lock_guard<std::mutex> lock(periodic_mutex_);
+    period_ = seconds(delay);
+    due_ = Clock::now() + period_;
+  }
+  wake();
+}
+
+void CallbackThread::stopPeriodic() {
+  std::lock_guard<std::mutex> lock(periodic_mutex_);
+  tick_ = nullptr;
 }
 
 void CallbackThread::stop() {
@@ -22,6 +90,7 @@ void CallbackThread::stop() {
     else thread_.join();
   }
   queue_.clear();
+  stopPeriodic();
 }
 
 }  // namespace fuzzy_walker

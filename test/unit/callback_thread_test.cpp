@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <pthread.h>
 
+#include <algorithm>
 #include <atomic>
 #include <boost/make_shared.hpp>
 #include <chrono>
@@ -95,6 +96,100 @@ TEST(CallbackThread, StopsWithoutWaitingForItsIdleTimeout) {
   const auto t0 = std::chrono::steady_clock::now();
   t.stop();
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
+
+
+// The periodic tick: counted over a long enough span that a busy machine's late ticks cannot change the count by
+// much (a late tick still runs, and the schedule keeps its phase unless a whole period is lost).
+TEST(CallbackThread, TicksAtItsPeriodOnItsOwnThreadWithTheirLateness) {
+  CallbackThread t;
+  t.start("fw_test");
+  std::mutex m;
+  std::vector<double> lateness;
+  std::vector<std::thread::id> ids;
+  const auto t0 = std::chrono::steady_clock::now();
+  t.startPeriodic(0.02, [&](double late) {
+    std::lock_guard<std::mutex> lock(m);
+    lateness.push_back(late);
+    ids.push_back(std::this_thread::get_id());
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  t.stopPeriodic();
+  const double span = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::lock_guard<std::mutex> lock(m);
+  const size_t n = lateness.size();
+  // 50 in the first second at most (the first one period after the start), fewer only if whole periods were lost
+  EXPECT_LE(static_cast<double>(n), span / 0.02 + 1.0);
+  EXPECT_GE(n, 35u) << "ticks lost on a 20 ms period";
+  for (size_t i = 0; i < n; ++i) {
+    EXPECT_GE(lateness[i], 0.0);
+    EXPECT_NE(ids[i], std::this_thread::get_id());
+    EXPECT_EQ(ids[i], ids[0]);
+  }
+}
+
+TEST(CallbackThread, NoTickAfterStopPeriodicAndCallbacksStillRunBesideIt) {
+  CallbackThread t;
+  t.start("fw_test");
+  std::atomic<int> ticks{0}, calls{0};
+  t.startPeriodic(0.01, [&](double) { ++ticks; });
+  for (int i = 0; i < 20; ++i) {
+    post(t, [&] { ++calls; });
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(waitFor([&] { return calls.load() == 20 && ticks.load() >= 3; }, 10.0));
+  t.stopPeriodic();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a tick that had started when stopPeriodic ran
+  const int stopped_at = ticks;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_EQ(ticks, stopped_at) << "ticked after stopPeriodic()";
+}
+
+TEST(CallbackThread, RearmMovesTheNextTickAndTheTickMayRearmItself) {
+  CallbackThread t;
+  t.start("fw_test");
+  std::atomic<int> ticks{0};
+  std::atomic<bool> long_wait{false};
+  // a 10 s period: without the rearm no tick would come within the test
+  t.startPeriodic(10.0, [&](double) {
+    ++ticks;
+    if (long_wait) t.rearmPeriodic(10.0);  // from the tick itself, as RangerBase's phase lock does
+  });
+  t.rearmPeriodic(0.01);
+  ASSERT_TRUE(waitFor([&] { return ticks.load() >= 5; }, 10.0)) << "rearm did not bring the next tick forward";
+  long_wait = true;
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the tick that sees long_wait
+  const int n = ticks;
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(ticks, n) << "a tick's own rearm to 10 s was not kept";
+}
+
+TEST(CallbackThread, ALostPeriodIsNotMadeUpInABurst) {
+  CallbackThread t;
+  t.start("fw_test");
+  std::mutex m;
+  std::vector<std::chrono::steady_clock::time_point> at;
+  std::atomic<bool> stall{true};
+  t.startPeriodic(0.01, [&](double) {
+    {
+      std::lock_guard<std::mutex> lock(m);
+      at.push_back(std::chrono::steady_clock::now());
+    }
+    if (stall.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(100));  // ten periods lost
+  });
+  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> lock(m); return at.size() >= 6; }, 10.0));
+  t.stopPeriodic();
+  std::lock_guard<std::mutex> lock(m);
+  // After the 100 ms stall the next tick comes at once (late), then the schedule restarts a period later: not
+  // the nine missed ones back to back. (One short interval can be an ordinary late tick keeping its phase on a
+  // busy machine; two in a row cannot.)
+  int run = 0, longest = 0;
+  for (size_t i = 1; i < at.size(); ++i) {
+    run = std::chrono::duration<double>(at[i] - at[i - 1]).count() < 0.002 ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  EXPECT_LE(longest, 1) << "missed ticks made up back to back";
 }
 
 }  // namespace

@@ -15,6 +15,9 @@
 #include <ros/ros.h>
 
 #include <atomic>
+#include <chrono>
+#include <functional>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -43,10 +46,30 @@ class CallbackThread {
   bool running() const { return running_; }
   ros::CallbackQueue* queue() { return &queue_; }
 
+  /// `tick(lateness)` every `period` [s] on this thread, on the monotonic clock, the first one period from now;
+  /// replaces a previous one. `lateness` is how long after its scheduled instant the tick runs [s, >= 0]. A tick
+  /// that falls a whole period behind (a stall, a long callback) runs once, and the schedule starts again one
+  /// period after it: missed ticks are not made up in a burst.
+  /// Why not a ros::SteadyTimer: roscpp's timer thread wakes about three times per event and then hands the
+  /// callback to this thread; here the thread that runs the tick is the one that waits for it.
+  void startPeriodic(double period, std::function<void(double)> tick);
+  /// The next tick `delay` [s] from now, then every `delay` (a tick that sets its own phase calls it each time).
+  void rearmPeriodic(double delay);
+  /// No tick starts after this returns (one in progress may still be running). Safe from a tick or any thread.
+  void stopPeriodic();
+
  private:
+  using Clock = std::chrono::steady_clock;
+  void loop();
+  void wake();  // an empty callback, so a waiting thread looks at the schedule again
+
   ros::CallbackQueue queue_;
   std::atomic<bool> running_{false};
   std::thread thread_;
+  std::mutex periodic_mutex_;  // the schedule below: set from any thread, read by this one
+  std::function<void(double)> tick_;
+  Clock::duration period_{};
+  Clock::time_point due_{};
 };
 
 }  // namespace fuzzy_walker

@@ -94,7 +94,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     handle_.reset();
     controller_.reset();
     handle_sub_ = control_nh_.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
-    timer_.start(control_nh_, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    timer_.start(control_, control_nh_, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     active_ = true;
   }
 

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "fuzzy_walker/ros/callback_thread.h"
+
 namespace fuzzy_walker {
 
 inline double steadySeconds() {
@@ -41,18 +43,34 @@ class GuardTimer {
       });
     }
   }
+  /// The same, run by `thread` (callback_thread.h): on the walker the thread waits for the tick itself, on the
+  /// monotonic clock, instead of a ros::SteadyTimer's thread handing it over; under a simulated clock a
+  /// ros::Timer on the thread's queue. `nh` gives the namespace.
+  template <class Callback>
+  void start(CallbackThread& thread, const ros::NodeHandle& nh, double period, Callback cb) {
+    if (ros::Time::isSimTime()) {
+      ros::NodeHandle on_thread = thread.handle(nh);
+      start(on_thread, period, cb);
+    } else {
+      thread_ = &thread;
+      thread.startPeriodic(period, cb);
+    }
+  }
   /// The next tick in `delay` [s] from now, then every `delay` until the next rearm (a tick that sets its own
   /// phase calls it every time).
   void rearm(double delay) {
     if (timer_.isValid()) timer_.setPeriod(ros::Duration(delay), true);
     if (steady_.isValid()) steady_.setPeriod(ros::WallDuration(delay), true);
+    if (thread_) thread_->rearmPeriodic(delay);
   }
   void stop() {
     timer_.stop();
     steady_.stop();
+    if (thread_) thread_->stopPeriodic();
   }
 
  private:
+  CallbackThread* thread_{nullptr};
   ros::Timer timer_;
   ros::SteadyTimer steady_;
 };
