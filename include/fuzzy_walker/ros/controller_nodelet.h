@@ -67,7 +67,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     control_.start("fw_" + shortName());
     control_nh_ = control_.handle(nh);
     if (lazy()) {
-      // the connection callbacks run on this nodelet's queue, like the samples' and the ticks'
+      // the connection callbacks run on this nodelet's queue (the samples and the ticks on the control thread)
       ros::SubscriberStatusCallback changed = [this](const ros::SingleSubscriberPublisher&) { updateActive(); };
       cmd_pub_ = nh.advertise<geometry_msgs::TwistStamped>(commandTopic(), 10, changed, changed);
       state_pub_ = nh.advertise<ControllerState>(stateTopic(), 10, changed, changed);
@@ -243,7 +243,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     return n.substr(0, 12);
   }
 
-  // first, so it is destroyed last: the subscription and the timer on its queue go before it
+  // declared before the subscription and the timer on its queue, so they are destroyed before it
   CallbackThread control_;
   ros::NodeHandle control_nh_;
   std::shared_ptr<dynamic_reconfigure::Server<Config>> server_;
