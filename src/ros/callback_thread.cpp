@@ -4,11 +4,16 @@
 
 #include <algorithm>
 #include <boost/make_shared.hpp>
+#include <cmath>
+#include <exception>
 
 namespace fuzzy_walker {
 namespace {
 
 constexpr double kIdleWait = 0.1;  // [s] the longest wait: how long stop() may wait for the thread
+constexpr double kMinPeriod = 1e-4;  // [s] shorter periods are refused: the tick would leave the queue no time
+
+bool validPeriod(double s) { return std::isfinite(s) && s >= kMinPeriod && s <= 3600.0; }
 
 struct Nothing : ros::CallbackInterface {
   CallResult call() override { return Success; }
@@ -46,7 +51,17 @@ void CallbackThread::loop() {
       }
     }
     if (tick) {
-      tick(lateness);
+      // An exception would end the thread and std::terminate the manager; a tick that throws is reported and
+      // the schedule goes on (the nodelets' ticks do not throw; RangerBase's driver stops the base by its own
+      // timeout if its ticks stop doing their work).
+      try {
+        tick(lateness);
+      } catch (const std::exception& e) {
+        ROS_ERROR_THROTTLE(1.0, "CallbackThread: a periodic tick threw: %s", e.what());
+      }
+      // What was queued meanwhile runs before the next tick, without waiting: a tick longer than its period
+      // would otherwise leave the queue unserved.
+      queue_.callAvailable(ros::WallDuration());
       continue;
     }
     // Returns as soon as a callback is queued (and has run it), or after `wait`. roscpp waits on a condition
@@ -58,7 +73,8 @@ void CallbackThread::loop() {
 
 void CallbackThread::wake() { queue_.addCallback(boost::make_shared<Nothing>(), 0); }
 
-void CallbackThread::startPeriodic(double period, std::function<void(double)> tick) {
+bool CallbackThread::startPeriodic(double period, std::function<void(double)> tick) {
+  if (!validPeriod(period) || !tick) return false;
   {
     std::lock_guard<std::mutex> lock(periodic_mutex_);
     period_ = seconds(period);
@@ -66,15 +82,18 @@ void CallbackThread::startPeriodic(double period, std::function<void(double)> ti
     tick_ = std::move(tick);
   }
   wake();
+  return true;
 }
 
-void CallbackThread::rearmPeriodic(double delay) {
+bool CallbackThread::rearmPeriodic(double delay) {
+  if (!validPeriod(delay)) return false;
   {
     std::lock_guard<std::mutex> lock(periodic_mutex_);
     period_ = seconds(delay);
     due_ = Clock::now() + period_;
   }
   wake();
+  return true;
 }
 
 void CallbackThread::stopPeriodic() {

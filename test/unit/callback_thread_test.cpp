@@ -7,6 +7,9 @@
 #include <atomic>
 #include <boost/make_shared.hpp>
 #include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -190,6 +193,43 @@ TEST(CallbackThread, ALostPeriodIsNotMadeUpInABurst) {
     longest = std::max(longest, run);
   }
   EXPECT_LE(longest, 1) << "missed ticks made up back to back";
+}
+
+TEST(CallbackThread, RefusesAbsurdPeriodsAndKeepsItsSchedule) {
+  CallbackThread t;
+  t.start("fw_test");
+  std::atomic<int> ticks{0};
+  for (double bad : {0.0, -0.02, 1e-6, std::nan(""), std::numeric_limits<double>::infinity(), 1e6})
+    EXPECT_FALSE(t.startPeriodic(bad, [&](double) { ++ticks; })) << bad;
+  EXPECT_FALSE(t.startPeriodic(0.02, nullptr));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(ticks, 0) << "a refused schedule ticked";
+  ASSERT_TRUE(t.startPeriodic(0.01, [&](double) { ++ticks; }));
+  ASSERT_TRUE(waitFor([&] { return ticks.load() >= 3; }, 10.0));
+  for (double bad : {0.0, -1.0, std::nan("")}) EXPECT_FALSE(t.rearmPeriodic(bad)) << bad;
+  const int before = ticks;
+  ASSERT_TRUE(waitFor([&] { return ticks.load() >= before + 3; }, 10.0)) << "a refused rearm stopped the ticks";
+}
+
+TEST(CallbackThread, AThrowingOrOverlongTickNeitherEndsTheThreadNorStarvesItsQueue) {
+  ros::Time::init();  // the error log's throttle reads ros::Time, which a node has and this test must set up
+  CallbackThread t;
+  t.start("fw_test");
+  std::atomic<int> ticks{0}, calls{0};
+  // every tick throws, and takes longer than its 5 ms period
+  t.startPeriodic(0.005, [&](double) {
+    ++ticks;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    throw std::runtime_error("tick failed");
+  });
+  for (int i = 0; i < 10; ++i) {
+    post(t, [&] { ++calls; });
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(waitFor([&] { return calls.load() == 10; }, 10.0)) << "callbacks starved: " << calls;
+  const int n = ticks;
+  EXPECT_TRUE(waitFor([&] { return ticks.load() > n + 3; }, 10.0)) << "the ticks stopped after a throw";
+  t.stopPeriodic();
 }
 
 }  // namespace

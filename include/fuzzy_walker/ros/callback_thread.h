@@ -52,9 +52,12 @@ class CallbackThread {
   /// period after it: missed ticks are not made up in a burst.
   /// Why not a ros::SteadyTimer: roscpp's timer thread wakes about three times per event and then hands the
   /// callback to this thread; here the thread that runs the tick is the one that waits for it.
-  void startPeriodic(double period, std::function<void(double)> tick);
+  /// A tick that throws is logged and the schedule goes on; what is queued meanwhile runs between two ticks.
+  /// False, and nothing changed, for a period that is not finite or outside [0.1 ms, 1 h], or no tick.
+  bool startPeriodic(double period, std::function<void(double)> tick);
   /// The next tick `delay` [s] from now, then every `delay` (a tick that sets its own phase calls it each time).
-  void rearmPeriodic(double delay);
+  /// False, and the schedule unchanged, for a delay outside the same range.
+  bool rearmPeriodic(double delay);
   /// No tick starts after this returns (one in progress may still be running). Safe from a tick or any thread.
   void stopPeriodic();
 

@@ -53,7 +53,8 @@ class GuardTimer {
       start(on_thread, period, cb);
     } else {
       thread_ = &thread;
-      thread.startPeriodic(period, cb);
+      // the nodelets check their rates first; a period refused here would leave no watchdog, so say so
+      if (!thread.startPeriodic(period, cb)) ROS_FATAL("GuardTimer: period %g s refused: no watchdog tick", period);
     }
   }
   /// The next tick in `delay` [s] from now, then every `delay` until the next rearm (a tick that sets its own
