@@ -9,8 +9,9 @@
   <arg name="spin_bytes" default="angular" doc="angular (bytes 2-3) or lateral (bytes 4-5, wheel speed)"/>
   <arg name="publish_tf" default="false"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-99) of the receive thread; 0: normal scheduling"/>
-  <arg name="phase_lock" default="false" doc="true: each 0x111 goes out send_delay after a command's expected arrival (the tick follows the commands' phase); false (default): a free-running 50 Hz tick"/>
-  <arg name="send_delay" default="0.003" doc="[s] 0 to half a period: how long after a command's expected arrival its frame goes out"/>
+  <arg name="phase_lock" default="true" doc="true (default): the 50 Hz tick follows the commands' phase, each 0x111 a few ms after its command; false: a free-running tick (0-20 ms after it)"/>
+  <arg name="send_delay" default="0.002" doc="[s] 0 to send_delay_max: how long after the latest recent command's arrival (relative to the commands' grid) a frame goes out"/>
+  <arg name="send_delay_max" default="0.009" doc="[s] send_delay to half a period: the adaptive delay's ceiling after a command's expected arrival (lower it when raising the rate)"/>
   <node pkg="nodelet" type="nodelet" name="ranger_base" args="load fuzzy_walker/RangerBase $(arg manager)" output="screen">
     <remap from="base/cmd" to="$(arg cmd_topic)"/>
     <param name="interface" value="$(arg interface)"/>
@@ -22,5 +23,6 @@
     <param name="realtime_priority" value="$(arg realtime_priority)"/>
     <param name="phase_lock" value="$(arg phase_lock)"/>
     <param name="send_delay" value="$(arg send_delay)"/>
+    <param name="send_delay_max" value="$(arg send_delay_max)"/>
   </node>
 </launch>

@@ -64,11 +64,12 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("require_mode_feedback", cfg_.require_mode_feedback, true);
     pnh.param("rate", rate_, 50.0);
     pnh.param("reconnect_period", reconnect_period_, 1.0);
-    // Off by default, the free-running tick being the one every test and trial has run on. (clock_step.test's
-    // rare "no zero frames" failure, first blamed on the lock, was the simulated base's wall-clock timer stalling
-    // across the step; it happened with the lock off too, doc/can.md.)
-    pnh.param("phase_lock", phase_lock_, false);
-    pnh.param("send_delay", send_delay_, 0.003);
+    // On by default: the command is a steady few milliseconds old at its frame instead of 0-20 ms at random
+    // (core::SendPhase). The delay adapts to how late the commands come on this computer, from send_delay up to
+    // send_delay_max (under half a period, so a frame is never mistaken for the next command's).
+    pnh.param("phase_lock", phase_lock_, true);
+    pnh.param("send_delay", send_delay_, 0.002);
+    pnh.param("send_delay_max", send_delay_max_, 0.45 / rate_);
     pnh.param("publish_tf", publish_tf_, false);
     pnh.param("realtime_priority", realtime_priority_, 0);  // SCHED_FIFO of the receive thread; 0: normal
     pnh.param<std::string>("odom_frame", odom_frame_, "odom");
@@ -77,11 +78,11 @@ class RangerBaseNodelet : public nodelet::Nodelet {
                     (spin == "angular" || spin == "lateral") && (enable_dlc == 1 || enable_dlc == 8) &&
                     cfg_.cmd_timeout > 0.0 && cfg_.cmd_timeout <= 0.5 && cfg_.feedback_timeout > 0.0 && rate_ >= 20.0 &&
                     rate_ <= 200.0 && reconnect_period_ > 0.0 &&
-                    send_delay_ >= 0.0 && send_delay_ < 0.5 / rate_;
+                    send_delay_ >= 0.0 && send_delay_max_ >= send_delay_ && send_delay_max_ < 0.5 / rate_;
     if (!ok) {
       NODELET_FATAL("ranger_base: bad parameters (interface socketcan|inproc|unix, spot_turn hold|spin, spin_bytes "
-                    "angular|lateral, enable_dlc 1|8, 0 < cmd_timeout <= 0.5 s, rate 20-200 Hz, 0 <= send_delay < "
-                    "half a period); not starting, "
+                    "angular|lateral, enable_dlc 1|8, 0 < cmd_timeout <= 0.5 s, rate 20-200 Hz, 0 <= send_delay <= "
+                    "send_delay_max < half a period); not starting, "
                     "so the base's own 500 ms timeout stops it");
       return;
     }
@@ -131,9 +132,10 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     running_ = true;
     rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
     // With ~phase_lock the send tick's phase follows the commands' (core::SendPhase): each 0x111 goes out
-    // send_delay after a command is expected, instead of 0-20 ms after it at random, every interval within 10 % of
-    // the period. Without it the SendPhase is disabled and the timer is never re-armed.
-    phase_ = core::SendPhase(1.0 / rate_, phase_lock_ ? send_delay_ : -1.0);
+    // send_delay after the latest recent command's arrival (at most send_delay_max after the expected one),
+    // instead of 0-20 ms after it at random, every interval within 10 % of the period. Without it the SendPhase
+    // is disabled and the timer is never re-armed.
+    phase_ = core::SendPhase(1.0 / rate_, phase_lock_ ? send_delay_ : -1.0, 0.1, 0.5, send_delay_max_);
     // the base watchdog stays strict: a late tick counts its lateness (the base is the last line)
     timer_.start(control_, control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     slow_timer_.start(nh, 0.1, [this](double /*lateness*/) { slowTick(); });
@@ -313,6 +315,9 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     d.add("can_mode_reenables_sent", s.reenables_sent);
     d.add("fell_out_of_can_mode", s.fell_out_of_can_mode);
     d.add("held_spot_turns", s.held_spot_turns);
+    std::lock_guard<std::mutex> lock(timing_mutex_);
+    d.add("phase_locked", phase_.locked());
+    d.addf("send_delay_ms", "%.2f", 1e3 * phase_.delay());
   }
 
   static constexpr double kStartHold = 1.0;  // [s]
@@ -322,9 +327,10 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   std::unique_ptr<io::RangerDriver> driver_;
   std::string link_name_, odom_frame_, base_frame_;
   double rate_{50.0}, reconnect_period_{1.0};
-  bool phase_lock_{false};
-  double send_delay_{0.003};  // [s] after a command's expected arrival
-  core::SendPhase phase_{0.02, 0.003};
+  bool phase_lock_{true};
+  double send_delay_{0.002};      // [s] after the latest recent command's arrival, relative to the grid
+  double send_delay_max_{0.009};  // [s] after a command's expected arrival, at most
+  core::SendPhase phase_{0.02, 0.002};
   bool publish_tf_{false};
   core::Odometry2D odom_;
   std::atomic<bool> running_{false};

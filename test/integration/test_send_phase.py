@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""RangerBase's 0x111 tick follows the phase of the commands (core::SendPhase): with commands at 50 Hz on a phase
-of their own, each frame carries a command about send_delay (3 ms) old, not 0-20 ms at random, and the frames keep
-their 50 Hz. Medians and shares, not single frames: the machine is shared."""
+"""RangerBase's 0x111 tick follows the phase of the commands by default (core::SendPhase): with commands at 50 Hz
+on a phase of their own, each frame carries a command a few ms old (send_delay after the latest recent arrival,
+at most send_delay_max), not 0-20 ms at random, and the frames keep their 50 Hz; after a pause, commands on
+another phase are followed too. Medians and shares, not single frames: the machine is shared."""
 import sys
 import threading
 import time
@@ -19,38 +20,49 @@ class SendPhase(unittest.TestCase):
     def test_frames_follow_the_commands_phase(self):
         pub = rospy.Publisher("test/cmd", TwistStamped, queue_size=5)
         timing = Collector("base/command_timing", CommandTiming)
-        stop = threading.Event()
 
-        def publish():
-            # on the monotonic clock, at 50 Hz with a phase of its own (7 ms into each 20 ms of the clock)
-            t = (int(time.monotonic() / 0.02) + 1) * 0.02 + 0.007
-            while not stop.is_set() and not rospy.is_shutdown():
-                time.sleep(max(0.0, t - time.monotonic()))
-                m = TwistStamped()
-                m.header.stamp = rospy.Time.now()
-                m.twist.linear.x = 0.2
-                pub.publish(m)
-                t += 0.02
-        threading.Thread(target=publish, daemon=True).start()
-        try:
-            rospy.sleep(3.0)  # connections, and the lock (a 20 ms phase error is pulled in within a second)
-            timing.clear()
-            t0 = rospy.get_time()
-            rospy.sleep(6.0)
-            frames = timing.since(t0)
-            span = rospy.get_time() - t0
-        finally:
-            stop.set()
-        self.assertGreater(len(frames), 0, "no base/command_timing")
-        rate = len(frames) / span
-        self.assertTrue(45.0 <= rate <= 55.0, "0x111 at %.1f Hz" % rate)
-        ages = sorted(f.frame_age for f in frames)
-        median = ages[len(ages) // 2]
-        young = sum(1 for a in ages if a <= 0.010) / len(ages)
-        # free-running, the median would sit anywhere in 0-20 ms, fixed by the two phases, and half the frames
-        # or more would be older than 10 ms for most phases
-        self.assertLess(median, 0.008, "median command age at the frame %.1f ms" % (median * 1e3))
-        self.assertGreater(young, 0.8, "only %.0f %% of the frames carry a command <= 10 ms old" % (young * 100))
+        def segment(phase, settle, seconds):
+            """Commands at 50 Hz, `phase` s into each 20 ms of the monotonic clock; the frames of the last
+            `seconds` after `settle` s."""
+            stop = threading.Event()
+
+            def publish():
+                t = (int(time.monotonic() / 0.02) + 1) * 0.02 + phase
+                while not stop.is_set() and not rospy.is_shutdown():
+                    time.sleep(max(0.0, t - time.monotonic()))
+                    m = TwistStamped()
+                    m.header.stamp = rospy.Time.now()
+                    m.twist.linear.x = 0.2
+                    pub.publish(m)
+                    t += 0.02
+            threading.Thread(target=publish, daemon=True).start()
+            try:
+                rospy.sleep(settle)
+                timing.clear()
+                t0 = rospy.get_time()
+                rospy.sleep(seconds)
+                return timing.since(t0), rospy.get_time() - t0
+            finally:
+                stop.set()
+
+        # the connections and the lock (a phase error of up to 10 ms is pulled in within a second), then a pause
+        # longer than the lock's 0.5 s and commands half a period later: the grid starts over on them
+        first = segment(0.007, 3.0, 4.0)
+        rospy.sleep(1.0)
+        second = segment(0.017, 2.0, 4.0)
+        for name, (frames, span) in (("first", first), ("second, 10 ms later", second)):
+            self.assertGreater(len(frames), 0, "no base/command_timing")
+            rate = len(frames) / span
+            self.assertTrue(45.0 <= rate <= 55.0, "%s: 0x111 at %.1f Hz" % (name, rate))
+            ages = sorted(f.frame_age for f in frames)
+            median = ages[len(ages) // 2]
+            young = sum(1 for a in ages if a <= 0.0105) / len(ages)
+            # Locked, a frame goes out 2 ms after the latest recent arrival and at most 9 ms after the expected
+            # one, so the median is 2-9 ms in both phases. A free-running tick gives a command an age fixed by
+            # the two phases, a in one and a +- 10 ms in the other: its median is over 10 ms in one of them.
+            self.assertLess(median, 0.0095, "%s: median command age at the frame %.1f ms" % (name, median * 1e3))
+            self.assertGreater(young, 0.8, "%s: only %.0f %% of the frames carry a command <= 10.5 ms old"
+                               % (name, young * 100))
 
 
 if __name__ == "__main__":

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -130,21 +131,22 @@ TEST(StallClock, SupervisorForgivesItsOwnStallNotASilentSensor) {
 namespace {
 using fuzzy_walker::core::SendPhase;
 
-// Frames from a tick that starts at t = 0 and follows `phase`, commands every period at `offset` (+ `jitter`
-// alternating): the age of the newest command at each frame and the intervals between frames, after `settle` s.
+// Frames from a tick that starts at t = 0 and follows `phase`, command n at offset + n periods + jitter(n): the
+// age of the newest command at each frame and the intervals between frames, after `settle` s.
 struct TickRun {
   std::vector<double> ages, intervals;
 };
-TickRun runTick(SendPhase* phase, double offset, double jitter, double seconds, double settle) {
+TickRun runTick(SendPhase* phase, double offset, const std::function<double(int)>& jitter, double seconds,
+                double settle) {
   TickRun r;
-  double frame = 0.0, command = offset, last_command = -1.0;
+  double frame = 0.0, command = offset + jitter(0), last_command = -1.0;
   int n = 0;
   while (frame < seconds) {
     while (command <= frame) {  // every command that arrived before this frame
       phase->onCommand(command);
       last_command = command;
       ++n;
-      command = offset + n * kPeriod + ((n % 2) ? jitter : -jitter);
+      command = offset + n * kPeriod + jitter(n);
     }
     const double next = phase->next(frame);
     if (frame >= settle) {
@@ -154,6 +156,10 @@ TickRun runTick(SendPhase* phase, double offset, double jitter, double seconds, 
     frame = next;
   }
   return r;
+}
+// the same with the arrivals `jitter` early and late in turn
+TickRun runTick(SendPhase* phase, double offset, double jitter, double seconds, double settle) {
+  return runTick(phase, offset, [jitter](int n) { return (n % 2) ? jitter : -jitter; }, seconds, settle);
 }
 }  // namespace
 
@@ -217,10 +223,53 @@ TEST(SendPhase, AGapOrAClockStepStartsTheGridOver) {
 
 TEST(SendPhase, AbsurdSettingsRunFree) {
   for (const SendPhase& p : {SendPhase(kPeriod, 0.011), SendPhase(kPeriod, 0.002, 0.0), SendPhase(kPeriod, 0.002, 0.6),
-                             SendPhase(kPeriod, std::nan("")), SendPhase(kPeriod, 0.002, 0.1, 0.01)}) {
+                             SendPhase(kPeriod, std::nan("")), SendPhase(kPeriod, 0.002, 0.1, 0.01),
+                             SendPhase(kPeriod, 0.002, 0.1, 0.5, 0.010), SendPhase(kPeriod, 0.002, 0.1, 0.5, std::nan("")),
+                             SendPhase(kPeriod, 0.002, 0.1, 0.5, 0.009, 0)}) {
     SendPhase q = p;
     q.onCommand(1.0077);
     EXPECT_FALSE(q.locked());
     EXPECT_DOUBLE_EQ(q.next(1.01), 1.01 + kPeriod);
   }
+}
+
+// A loaded computer: commands 0.1 ms apart from the grid but one in fifty 4.5 ms late (the controller's thread
+// waited for a core). With the fixed 2 ms delay each late one misses its frame, which repeats a command a period
+// older; with the adaptive delay (at most 9 ms) the frames move to 2 ms after the latest arrival and none is missed.
+TEST(SendPhase, TheAdaptiveDelayCoversTheArrivalsJitter) {
+  const auto loaded = [](int n) { return (n % 50 == 25) ? 0.0045 : ((n % 2) ? 0.0001 : -0.0001); };
+  SendPhase fixed(kPeriod, 0.002);
+  SendPhase adaptive(kPeriod, 0.002, 0.1, 0.5, 0.009);
+  const TickRun f = runTick(&fixed, 0.0073, loaded, 10.0, 2.0);
+  const TickRun a = runTick(&adaptive, 0.0073, loaded, 10.0, 2.0);
+  ASSERT_GT(a.ages.size(), 300u);
+  const auto repeats = [](const TickRun& r) {
+    return std::count_if(r.ages.begin(), r.ages.end(), [](double age) { return age > kPeriod; });
+  };
+  EXPECT_GE(repeats(f), 7);  // a late command every second, 8 seconds
+  EXPECT_EQ(repeats(a), 0);
+  // at most the delay, plus the grid's pull toward a late command (a fifth of it) and the jitter
+  for (double age : a.ages) EXPECT_LE(age, 0.002 + 0.0045 + 0.2 * 0.0045 + 0.0003);
+  EXPECT_NEAR(adaptive.delay(), 0.002 + 0.0045, 0.001);
+  for (double i : a.intervals) {
+    EXPECT_GE(i, 0.9 * kPeriod - 1e-9);
+    EXPECT_LE(i, 1.1 * kPeriod + 1e-9);
+  }
+}
+
+TEST(SendPhase, TheAdaptiveDelayComesBackAfterAWindowAndStopsAtItsCeiling) {
+  SendPhase p(kPeriod, 0.002, 0.1, 0.5, 0.006, 100);
+  double t = 1.0;
+  for (int i = 0; i < 20; ++i) p.onCommand(t += kPeriod);
+  EXPECT_DOUBLE_EQ(p.delay(), 0.002);  // on the grid: the floor
+  p.onCommand((t += kPeriod) + 0.008);  // 8 ms late: 10 ms wanted, 6 ms the ceiling
+  EXPECT_DOUBLE_EQ(p.delay(), 0.006);
+  for (int i = 0; i < 98; ++i) p.onCommand(t += kPeriod);
+  EXPECT_GT(p.delay(), 0.002);  // the late one is still in the window (and the grid still settling)
+  for (int i = 0; i < 60; ++i) p.onCommand(t += kPeriod);
+  EXPECT_NEAR(p.delay(), 0.002, 1e-5);  // out of it
+  // a fixed delay stays put
+  SendPhase fixed(kPeriod, 0.002);
+  for (int i = 0; i < 20; ++i) fixed.onCommand(1.0 + i * kPeriod + ((i == 10) ? 0.008 : 0.0));
+  EXPECT_DOUBLE_EQ(fixed.delay(), 0.002);
 }
