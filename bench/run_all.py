@@ -23,11 +23,12 @@ def run(cmd, **kw):
     return subprocess.run(cmd, capture_output=True, text=True, **kw)
 
 
-# The walker's defaults (walker.launch): the handle stage in FtDriver's thread, ft/handle at ft_handle_rate.
+# The walker's defaults (walker.launch): the handle stage in FtDriver's thread, ft/handle at ft_handle_rate, the
+# send tick locked to the commands' phase (every column but the free-running one).
 DEFAULT = "driver_100"
 COLUMNS = [("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
            ("driver_100", "driver stage, 100 Hz"),
-           ("driver_100_nocoalesce", "driver stage, 100 Hz, a read per datagram"), ("driver_100_phase", "driver stage, 100 Hz, phase-locked tick"),
+           ("driver_100_nocoalesce", "driver stage, 100 Hz, a read per datagram"), ("driver_100_free", "driver stage, 100 Hz, free-running tick"),
            ("driver_100_standalone", "driver stage, 100 Hz, standalone"),
            ("driver_100_rt", "driver stage, 100 Hz, realtime_priority 20")]
 
@@ -118,13 +119,13 @@ def main():
     row("2. delivery: RDT packet (stamp) -> datagram read by FtDriver [µs] p50 / p99", cells("delivery_us", "%.0f / %.0f"),
         "(the simulated sensor, the loopback, the receive thread's wake-up)", "")
     row("2. ranger_base: command received -> its first 0x111 written [µs] p50 / p99", cells("base_hop_us", "%.0f / %.0f"),
-        "(send_delay 3 ms after the expected arrival)", "")
+        "(phase-locked: send_delay 2 ms after the latest recent arrival, at most 9 ms after the expected one)", "")
     row("1A. RDT packet -> command at ranger_base [µs] p50 / p99 / max (sensor stamp on)",
         cells("path_a_us", "%.0f / %.0f / %.0f", True), "(includes the simulator's and the loopback's jitter)", "")
     row("1B. RDT packet -> 0x111 frame written [µs] p50 / p99 / max", cells("path_b_us", "%.0f / %.0f / %.0f", True), "", "")
     age = new["command_age_us"]
     row("3. command age at each 0x111 frame [µs] p50 / p99 / max", cells("command_age_us", "%.0f / %.0f / %.0f", True),
-        "p99 ≤ 21,000 µs (phase-locked: %s)" % ok(s["driver_100_phase"]["command_age_us"]["p99"] <= 21000),
+        "p99 ≤ 21,000 µs (free-running tick: %s)" % ok(s["driver_100_free"]["command_age_us"]["p99"] <= 21000),
         ok(age["p99"] <= 21000))
     row("2. CPU of the stack at 1 kHz F/T, 30 Hz skeleton, 50 Hz CAN [%% of one core], %.0f s" % seconds,
         ["%.1f" % s[n]["cpu_percent"] for n, _ in COLUMNS], "≤ 10 %", ok(new["cpu_percent"] <= 10.0))

@@ -15,7 +15,8 @@ configuration of CONFIGS runs in turn:
 - driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default),
   with FtDriver ~coalesce (about four socket reads per ft/handle window);
 - driver_100_nocoalesce: the same with a socket read per datagram (~coalesce false, as before);
-- driver_100_phase: the same with ranger_base's send tick locked to the commands' phase (~phase_lock);
+- driver_100_free: the same with ranger_base's send tick free-running (~phase_lock false; every other
+  configuration has the lock, ranger_base's default);
 - driver_100 standalone: every nodelet in a process of its own (ranger_base stays in the manager);
 - driver_100_rt: the default with walker.launch realtime_priority:=20 (SCHED_FIFO for the manager, the F/T
   receive thread one above; at normal priority, with realtime_exec's warning, where that is not permitted).
@@ -140,11 +141,11 @@ def graph_pids(launch_pid):
 # name -> (every nodelet in its own process, handle stage in FtDriver's thread, ft/handle rate [Hz] (0: every
 # sample), ranger_base ~phase_lock[, walker.launch realtime_priority: SCHED_FIFO for the manager, 0 by default[,
 # FtDriver ~coalesce, walker.launch's default true]])
-CONFIGS = {"old": (False, False, 0.0, False), "driver": (False, True, 0.0, False),
-           "driver_100": (False, True, 100.0, False), "driver_100_nocoalesce": (False, True, 100.0, False, 0, False),
-           "driver_100_phase": (False, True, 100.0, True),
-           "driver_100_standalone": (True, True, 100.0, False),
-           "driver_100_rt": (False, True, 100.0, False, 20)}
+CONFIGS = {"old": (False, False, 0.0, True), "driver": (False, True, 0.0, True),
+           "driver_100": (False, True, 100.0, True), "driver_100_nocoalesce": (False, True, 100.0, True, 0, False),
+           "driver_100_free": (False, True, 100.0, False),
+           "driver_100_standalone": (True, True, 100.0, True),
+           "driver_100_rt": (False, True, 100.0, True, 20)}
 PROBE_SECONDS = 15.0
 
 
