@@ -10,6 +10,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TwistStamped
 from fuzzy_walker.msg import CommandTiming
 
@@ -20,6 +21,7 @@ class SendPhase(unittest.TestCase):
     def test_frames_follow_the_commands_phase(self):
         pub = rospy.Publisher("test/cmd", TwistStamped, queue_size=5)
         timing = Collector("base/command_timing", CommandTiming)
+        diagnostics = Collector("/diagnostics", DiagnosticArray)
 
         def segment(phase, settle, seconds):
             """Commands at 50 Hz, `phase` s into each 20 ms of the monotonic clock; the frames of the last
@@ -57,12 +59,27 @@ class SendPhase(unittest.TestCase):
             ages = sorted(f.frame_age for f in frames)
             median = ages[len(ages) // 2]
             young = sum(1 for a in ages if a <= 0.0105) / len(ages)
-            # Locked, a frame goes out 2 ms after the latest recent arrival and at most 9 ms after the expected
-            # one, so the median is 2-9 ms in both phases. A free-running tick gives a command an age fixed by
+            # Locked, a frame goes out 2 ms after the latest recent arrival and at most 6 ms (this test's
+            # ceiling) after the expected one, so the median is 2-6.5 ms in both phases. A free-running tick gives a command an age fixed by
             # the two phases, a in one and a +- 10 ms in the other: its median is over 10 ms in one of them.
             self.assertLess(median, 0.0095, "%s: median command age at the frame %.1f ms" % (name, median * 1e3))
             self.assertGreater(young, 0.8, "%s: only %.0f %% of the frames carry a command <= 10.5 ms old"
                                % (name, young * 100))
+        # the delay in force, as the diagnostics report it: within the floor and this test's ceiling
+        reported = [dict((v.key, v.value) for v in st.values) for m in diagnostics.since(0.0) for st in m.status
+                    if any(v.key == "send_delay_ms" for v in st.values)]
+        self.assertTrue(reported, "no send_delay_ms in ranger_base's diagnostics")
+        self.assertEqual(reported[-1]["phase_locked"], "True")
+        self.assertTrue(2.0 <= float(reported[-1]["send_delay_ms"]) <= 6.0, reported[-1])
+
+    def test_an_absurd_ceiling_is_refused(self):
+        # send_delay_max of half a period: the nodelet logs FATAL and starts nothing (the real base's own 500 ms
+        # timeout would stop it), and the manager goes on running the other base
+        rospy.sleep(2.0)
+        topics = [t for t, _ in rospy.get_published_topics()]
+        self.assertIn("/base/interface", topics)
+        self.assertNotIn("/absurd/base/interface", topics)
+        self.assertNotIn("/absurd/base/odom", topics)
 
 
 if __name__ == "__main__":
