@@ -41,6 +41,54 @@ TEST(StepScheduler, PerPeriodStepsOnTheSampleNearestEachInstant) {
   EXPECT_NEAR(steps, 50, 1);
 }
 
+namespace {
+// Per-period steps over `seconds` of samples every `interval` [s] with a uniform jitter of +-`jitter` [s]
+// (deterministic): the time between consecutive steps, from the `settle`-th step on.
+std::vector<double> stepIntervals(double interval, double jitter, double seconds, int settle = 50) {
+  StepScheduler s(kRate, StepScheduler::Mode::PerPeriod);
+  std::vector<double> gaps;
+  unsigned state = 12345u;
+  double last = -1;
+  int steps = 0;
+  for (long k = 0; k * interval < seconds; ++k) {
+    state = state * 1664525u + 1013904223u;  // an LCG: the same jitter on every run
+    const double t = k * interval + jitter * (2.0 * (state >> 8) / 16777216.0 - 1.0);
+    if (!s.onSample(t)) continue;
+    s.step(t);
+    if (++steps > settle) gaps.push_back(t - last);
+    last = t;
+  }
+  return gaps;
+}
+}  // namespace
+
+// A sensor whose clock runs 200 ppm slow against this one walks its samples through the edge of the window that
+// picks each step's sample (every 50 s at 100 Hz); with the instants fixed on this clock, every crossing makes
+// steps come a sample interval early or late for as long as the jitter spans the edge.
+TEST(StepScheduler, PerPeriodInstantsFollowADriftingSampleClock) {
+  const std::vector<double> gaps = stepIntervals(0.01 * 1.0002, 0.0004, 300.0);
+  ASSERT_GT(gaps.size(), 14000u);
+  int irregular = 0;
+  for (double g : gaps) irregular += std::fabs(g - kPeriod) > 0.004;
+  EXPECT_EQ(irregular, 0);
+  // two samples a step: the steps keep the samples' rate, 50 Hz on the sensor's clock
+  double sum = 0;
+  for (double g : gaps) sum += g;
+  EXPECT_NEAR(sum / gaps.size(), 0.02 * 1.0002, 2e-6);
+}
+
+// Rates that are not commensurate (70 Hz samples): the pull toward the samples does not move the output rate.
+TEST(StepScheduler, PerPeriodKeepsItsRateOverSamplesOfAnotherRate) {
+  const std::vector<double> gaps = stepIntervals(1.0 / 70.0, 0.0004, 200.0);
+  double sum = 0;
+  for (double g : gaps) {
+    sum += g;
+    EXPECT_GT(g, kPeriod - 1.0 / 70.0 - 0.001);  // a step is at most one sample interval early or late
+    EXPECT_LT(g, kPeriod + 1.0 / 70.0 + 0.001);
+  }
+  EXPECT_NEAR(sum / gaps.size(), kPeriod, 2e-5);
+}
+
 TEST(StepScheduler, EverySampleStepsOnEachArrival) {
   StepScheduler s(kRate, StepScheduler::Mode::EverySample);
   for (int k = 0; k < 10; ++k) EXPECT_TRUE(s.onSample(0.02 * k));

@@ -4,7 +4,8 @@
 //
 // - Per period (the controllers): the input sample nearest each control instant runs the step at once, so a
 //   command leaves right after its newest sample instead of waiting up to a period for a timer; the instants
-//   advance by exactly one period, so the output keeps the configured rate whatever the input rate (>= it).
+//   advance by one period, so the output keeps the configured rate whatever the input rate (>= it), each
+//   pulled a little toward the samples' phase so that no sample sits where its jitter decides the step.
 // - Every sample (the supervisor): each input is judged when it arrives.
 // In both, a timer is the watchdog: once samples have stopped for a period it steps on every tick, so the output
 // keeps its nominal rate (and the stage commands what it commands without input: zero).
@@ -31,6 +32,7 @@ class StepScheduler {
   double sampleInterval() const { return sample_interval_; }
 
  private:
+  double early() const;  // how far before an instant a sample still counts as on time [s]
   double period_, max_step_;
   Mode mode_;
   bool have_sample_{false}, have_step_{false};
