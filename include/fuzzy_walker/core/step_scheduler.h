@@ -63,7 +63,7 @@ class StallClock {
 };
 
 /// The phase of a periodic send tick (ranger_base's 0x111 stream), locked to the commands it carries. The
-/// controllers' control instants advance by exactly one period, so their commands arrive on a grid of their own;
+/// controllers' control instants advance by one period, so their commands arrive on a grid of their own;
 /// a free-running tick of the same rate writes each one 0-period later at random (10 ms on average at 50 Hz).
 /// Locked, each frame goes out a delay after the expected arrival of a command: the command is a small, steady
 /// time old at its frame. The phase is pulled in at most `max_slew` of a period per frame, so the stream stays
