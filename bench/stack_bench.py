@@ -146,7 +146,7 @@ CONFIGS = {"old": (False, False, 0.0, True), "driver": (False, True, 0.0, True),
            "driver_100_free": (False, True, 100.0, False),
            "driver_100_standalone": (True, True, 100.0, True),
            "driver_100_rt": (False, True, 100.0, True, 20)}
-PROBE_SECONDS = 15.0
+PROBE_SECONDS = 30.0  # 1,500 commands: a p99 from the 15th-worst, not the 8th (it moved by half between runs at 15 s)
 
 
 def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority=0, coalesce=True, seconds=60.0,
