@@ -11,6 +11,8 @@ StepScheduler::StepScheduler(double rate_hz, Mode mode, double max_step)
       sample_interval_(0.05 * period_) {}
 
 bool StepScheduler::onSample(double now) {
+  // a time that is not finite is no arrival: kept, it would hide every later sample's gap and the watchdog's
+  if (!std::isfinite(now)) return false;
   if (have_sample_ && now > last_sample_) {
     const double gap = std::min(now - last_sample_, period_);
     sample_interval_ += 0.05 * (gap - sample_interval_);
@@ -31,6 +33,7 @@ bool StepScheduler::onTimer(double now) const {
 }
 
 double StepScheduler::step(double now) {
+  if (!std::isfinite(now)) return 0.0;  // no step: the schedule stays, and dt 0 integrates nothing
   double dt = period_;
   if (have_step_ && now >= last_step_) dt = std::min(now - last_step_, max_step_);
   // the next control instant: one period on, or a period from now when the schedule fell behind (a stall)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,25 @@ TEST(StepScheduler, PerPeriodKeepsItsRateOverSamplesOfAnotherRate) {
     EXPECT_LT(g, kPeriod + 1.0 / 70.0 + 0.001);
   }
   EXPECT_NEAR(sum / gaps.size(), kPeriod, 2e-5);
+}
+
+// A sample time that is not finite is ignored: it neither steps nor hides the samples' stop from the watchdog,
+// and a step at such a time changes nothing.
+TEST(StepScheduler, ATimeThatIsNotFiniteIsIgnored) {
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  StepScheduler s(kRate, StepScheduler::Mode::PerPeriod);
+  ASSERT_TRUE(s.onSample(0.0));
+  s.step(0.0);
+  EXPECT_FALSE(s.onSample(nan));
+  EXPECT_FALSE(s.onSample(inf));
+  EXPECT_FALSE(s.onSample(-inf));
+  EXPECT_DOUBLE_EQ(s.step(nan), 0.0);
+  EXPECT_DOUBLE_EQ(s.step(inf), 0.0);
+  EXPECT_TRUE(s.onTimer(0.021));             // samples stopped at 0: the watchdog steps a period later
+  EXPECT_NEAR(s.step(0.021), 0.021, 1e-12);  // dt from the last real step
+  StepScheduler e(kRate, StepScheduler::Mode::EverySample);
+  EXPECT_FALSE(e.onSample(nan));
+  EXPECT_TRUE(e.onSample(1.0));
 }
 
 TEST(StepScheduler, EverySampleStepsOnEachArrival) {

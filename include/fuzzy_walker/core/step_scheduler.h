@@ -21,12 +21,14 @@ class StepScheduler {
   /// rate [Hz] > 0; max_step [s]: the longest dt a step is given (a stall is not integrated whole).
   StepScheduler(double rate_hz, Mode mode, double max_step = 0.1);
   double period() const { return period_; }
-  /// A sample arrived at `now`: true if the stage should step now.
+  /// A sample arrived at `now`: true if the stage should step now (never for a time that is not finite, which
+  /// is ignored).
   bool onSample(double now);
   /// The watchdog timer fired at `now`: true if the stage should step now.
   bool onTimer(double now) const;
   /// A step happens at `now`: returns its dt, the time since the previous step clamped to [0, max_step] (one
-  /// period for the first step and after the clock went back).
+  /// period for the first step and after the clock went back; 0, with nothing changed, for a time that is not
+  /// finite).
   double step(double now);
   /// Smoothed time between samples [s].
   double sampleInterval() const { return sample_interval_; }
