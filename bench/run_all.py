@@ -2,7 +2,8 @@
 """Every performance figure in one run, printed as one table with its target and verdict (scripts/bench.sh).
 
 - bench/stack_bench.py: the old and the new F/T path side by side on the same input (processing latency, the
-  end-to-end paths, command age, CPU, RSS), and the new one in standalone processes;
+  end-to-end paths, command age, CPU, RSS), the new one with a control thread per nodelet instead of the shared
+  fw_control, and in standalone processes;
 - bench_fuzzy_engine (Google Benchmark): fuzzy_walker's engine beside fuzzylite, the median of 5 runs;
 - bench/ft_rate.py: the F/T driver's highest tested rate with zero loss;
 - the core test's 2 Hz twist: what the controller sees, every sample against the 100 Hz mean;
@@ -29,6 +30,7 @@ DEFAULT = "driver_100"
 COLUMNS = [("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
            ("driver_100", "driver stage, 100 Hz"),
            ("driver_100_nocoalesce", "driver stage, 100 Hz, a read per datagram"), ("driver_100_free", "driver stage, 100 Hz, free-running tick"),
+           ("driver_100_own_threads", "driver stage, 100 Hz, a control thread per nodelet"),
            ("driver_100_standalone", "driver stage, 100 Hz, standalone"),
            ("driver_100_rt", "driver stage, 100 Hz, realtime_priority 20")]
 

@@ -17,6 +17,9 @@ configuration of CONFIGS runs in turn:
 - driver_100_nocoalesce: the same with a socket read per datagram (~coalesce false, as before);
 - driver_100_free: the same with ranger_base's send tick free-running (~phase_lock false; every other
   configuration has the lock, ranger_base's default);
+- driver_100_own_threads: the same with a control thread of its own for each controller and the supervisor,
+  the base's commands on its send thread (walker.launch control_thread:="", as before the shared fw_control):
+  three thread wake-ups per command instead of one;
 - driver_100 standalone: every nodelet in a process of its own (ranger_base stays in the manager);
 - driver_100_rt: the default with walker.launch realtime_priority:=20 (SCHED_FIFO for the manager, the F/T
   receive thread one above; at normal priority, with realtime_exec's warning, where that is not permitted).
@@ -66,6 +69,7 @@ LAUNCH = """<launch>
     <arg name="ft_handle_in_driver" value="{in_driver}"/><arg name="ft_handle_rate" value="{handle_rate}"/>
     <arg name="ft_coalesce" value="{coalesce}"/>
     <arg name="realtime_priority" value="{realtime_priority}"/>
+    <arg name="control_thread" value="{control_thread}"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="standalone fuzzy_walker/SimRangerBase" launch-prefix="nice -n 10">
     <param name="interface" value="unix"/><param name="unix_wire" value="{wire}"/>
@@ -140,17 +144,18 @@ def graph_pids(launch_pid):
 
 # name -> (every nodelet in its own process, handle stage in FtDriver's thread, ft/handle rate [Hz] (0: every
 # sample), ranger_base ~phase_lock[, walker.launch realtime_priority: SCHED_FIFO for the manager, 0 by default[,
-# FtDriver ~coalesce, walker.launch's default true]])
+# FtDriver ~coalesce, walker.launch's default true[, walker.launch control_thread, fw_control by default]]])
 CONFIGS = {"old": (False, False, 0.0, True), "driver": (False, True, 0.0, True),
            "driver_100": (False, True, 100.0, True), "driver_100_nocoalesce": (False, True, 100.0, True, 0, False),
            "driver_100_free": (False, True, 100.0, False),
+           "driver_100_own_threads": (False, True, 100.0, True, 0, True, ""),
            "driver_100_standalone": (True, True, 100.0, True),
            "driver_100_rt": (False, True, 100.0, True, 20)}
 PROBE_SECONDS = 30.0  # 1,500 commands: a p99 from the 15th-worst, not the 8th (it moved by half between runs at 15 s)
 
 
-def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority=0, coalesce=True, seconds=60.0,
-               log=None):
+def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority=0, coalesce=True,
+               control_thread="fw_control", seconds=60.0, log=None):
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
@@ -160,6 +165,7 @@ def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority
                               in_driver="true" if in_driver else "false",
                               phase_lock="true" if phase_lock else "false",
                               realtime_priority=realtime_priority, coalesce="true" if coalesce else "false",
+                              control_thread=control_thread,
                               wire="bench_%d_%d" % (os.getpid(), port)))  # abstract names are machine-wide
         launch_file = f.name
     proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,

@@ -8,7 +8,9 @@
   <arg name="user" default="5" doc="paper user 1-5, loads config/users/userN.yaml"/>
   <arg name="profile" default="$(find fuzzy_walker)/config/users/user$(arg user).yaml" doc="or any profile YAML"/>
   <arg name="controller" default="fuzzy" doc="steering law at start: fuzzy or admittance (switchable live)"/>
+  <arg name="control_thread" default="fw_control" doc="the thread its control callbacks run on (~control_thread): nodelets in one manager with the same name share it, so a command goes on without a thread wake-up; empty: a thread of its own"/>
   <node pkg="nodelet" type="nodelet" name="fuzzy_controller" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FuzzyController' + ('' if standalone else ' ' + manager))" output="screen">
+    <param name="control_thread" value="$(arg control_thread)"/>
     <rosparam command="load" file="$(arg profile)"/>
     <param name="controller" value="$(arg controller)"/>
     <param name="base_frame" value="$(arg base_frame)"/>

@@ -50,6 +50,7 @@
   <arg name="rviz" default="false"/>
   <arg name="manager" default="walker_manager"/>
   <arg name="standalone" default="false" doc="true: every nodelet in a process of its own (for comparison, bench/); ranger_base stays in the manager"/>
+  <arg name="control_thread" default="fw_control" doc="the one thread in the manager that the controllers, the supervisor and the base's command input run on (a command goes on without a thread wake-up); empty: a thread of its own for each (bench/)"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="safety_ceiling" default="" doc="YAML of Safety.cfg keys: how far live reconfiguration may loosen each limit (config/safety/ceiling_example.yaml); empty: the limits at launch are the ceiling"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-98) of the nodelet manager (the F/T receive thread one above); 0: normal scheduling"/>
@@ -148,11 +149,13 @@
   <!-- controllers, safety, base -->
   <include file="$(find fuzzy_walker)/launch/admittance_controller.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="control_thread" value="$(arg control_thread)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/fuzzy_controller.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="control_thread" value="$(arg control_thread)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="profile" value="$(arg profile)"/>
     <arg name="controller" value="$(arg controller)"/>
@@ -160,11 +163,13 @@
   </include>
   <include file="$(find fuzzy_walker)/launch/safety_supervisor.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="control_thread" value="$(arg control_thread)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="ceiling" value="$(arg safety_ceiling)"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/ranger_base.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="control_thread" value="$(arg control_thread)"/>
     <arg name="interface" value="$(arg base_interface)"/>
     <arg name="can_device" value="$(arg can_device)"/>
     <arg name="unix_wire" value="$(arg unix_wire)"/>

@@ -50,6 +50,15 @@ target_link_libraries(${PROJECT_NAME}_tsan_test ${PROJECT_NAME}_io_tsan -fsaniti
 fw_warnings(${PROJECT_NAME}_tsan_test)
 list(APPEND FW_EXPECTED_RESULTS gtest-${PROJECT_NAME}_tsan_test.xml)
 
+# ThreadSanitizer on the control thread (shared by several nodelets' callbacks and ticks, left one at a time):
+# its own test built again with -fsanitize=thread; roscpp's queue itself is not instrumented
+catkin_add_gtest(${PROJECT_NAME}_callback_thread_tsan test/unit/main.cpp test/unit/tsan_options.cpp
+  test/unit/callback_thread_test.cpp src/ros/callback_thread.cpp)
+target_compile_options(${PROJECT_NAME}_callback_thread_tsan PRIVATE -fsanitize=thread -O1 -g)
+target_link_libraries(${PROJECT_NAME}_callback_thread_tsan ${catkin_LIBRARIES} -fsanitize=thread pthread)
+fw_warnings(${PROJECT_NAME}_callback_thread_tsan)
+list(APPEND FW_EXPECTED_RESULTS gtest-${PROJECT_NAME}_callback_thread_tsan.xml)
+
 # the cfg files against the core (links the generated Config classes, hence roscpp)
 catkin_add_gtest(${PROJECT_NAME}_cfg_test test/unit/main.cpp test/unit/cfg_test.cpp)
 add_dependencies(${PROJECT_NAME}_cfg_test ${${PROJECT_NAME}_EXPORTED_TARGETS})
@@ -97,11 +106,17 @@ add_rostest_gtest(zero_copy_test test/integration/zero_copy.test test/integratio
 add_dependencies(zero_copy_test ${${PROJECT_NAME}_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelets)
 target_link_libraries(zero_copy_test ${catkin_LIBRARIES})
 fw_warnings(zero_copy_test)
+# the base's guard behind the shared control thread: the test binary holds the process's fw_control, so it links
+# the nodelet library that keeps it (CallbackThread::shared)
+add_rostest_gtest(control_hang_test test/integration/control_hang.test test/integration/control_hang_test.cpp)
+add_dependencies(control_hang_test ${${PROJECT_NAME}_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_sim)
+target_link_libraries(control_hang_test ${PROJECT_NAME}_nodelets ${catkin_LIBRARIES})
+fw_warnings(control_hang_test)
 file(GLOB FW_ROSTESTS RELATIVE ${PROJECT_SOURCE_DIR} test/integration/*.test)
 # left_arm.test runs from test/python/test_left_arm_profile.py, with a profile calibrate has just written
 list(REMOVE_ITEM FW_ROSTESTS test/integration/left_arm.test)
 foreach(t ${FW_ROSTESTS})
-  if(NOT t STREQUAL "test/integration/zero_copy.test")
+  if(NOT t STREQUAL "test/integration/zero_copy.test" AND NOT t STREQUAL "test/integration/control_hang.test")
     add_rostest(${t} DEPENDENCIES ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_sim)
   endif()
 endforeach()
@@ -137,7 +152,7 @@ if(FW_COMPAT_EIGEN_DIR)
   endif()
   set(FW_COMPAT_OBJECTS "")
   get_directory_property(dir_incs INCLUDE_DIRECTORIES)  # they apply to the object libraries as they are
-  foreach(t ${FW_TARGETS} ${PROJECT_NAME}_core_test ${PROJECT_NAME}_cfg_test ${PROJECT_NAME}_tsan_test ranger_vm_probe zero_copy_test)
+  foreach(t ${FW_TARGETS} ${PROJECT_NAME}_core_test ${PROJECT_NAME}_cfg_test ${PROJECT_NAME}_tsan_test ranger_vm_probe zero_copy_test control_hang_test)
     get_target_property(srcs ${t} SOURCES)
     get_target_property(opts ${t} COMPILE_OPTIONS)
     get_target_property(incs ${t} INCLUDE_DIRECTORIES)

@@ -36,7 +36,8 @@ namespace fuzzy_walker {
 class RangerBaseNodelet : public nodelet::Nodelet {
  public:
   ~RangerBaseNodelet() override {
-    control_.stop();  // no send tick after the stop frame below
+    cmd_sub_.shutdown();
+    timer_.stop();  // no send tick after the stop frame below
     running_ = false;
     if (rx_.joinable()) rx_.join();
     if (driver_ && bus_ && bus_->isOpen()) {  // leave the base with an explicit stop, not a stale command
@@ -122,13 +123,18 @@ class RangerBaseNodelet : public nodelet::Nodelet {
       synthetic_sub_ = nh.subscribe("sim/synthetic_source", 10, &RangerBaseNodelet::syntheticCb, this);
       driver_->holdUntil(now() + kStartHold);  // time for a latched announcement to reach us before any motion
     }
-    // The commands and the send tick run on a thread of the driver's own (callback_thread.h): the 0x111 stream
-    // does not wait behind other nodelets' callbacks in the manager's pool. The battery, diagnostics and the
-    // synthetic-source guard stay on the nodelet's queue; what both reach is the driver (locked) and the timing
-    // (timing_mutex_).
-    control_.start("fw_base_send");
-    ros::NodeHandle control_nh = control_.handle(nh);
-    cmd_sub_ = control_nh.subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
+    // The send tick runs on a thread of the driver's own (callback_thread.h): the 0x111 stream waits behind no
+    // other nodelet's callback, and its command timeout stops the base even if the control thread hangs. The
+    // commands come in on the control thread (~control_thread), shared in one manager with the controllers and
+    // the supervisor, so a command from the supervisor's callback reaches the driver without a wake-up; for an
+    // empty name they come in on the send thread. The battery, diagnostics and the synthetic-source guard stay
+    // on the nodelet's queue; what they share is the driver (locked) and the timing (timing_mutex_).
+    std::string control_thread;
+    pnh.param<std::string>("control_thread", control_thread, "fw_control");
+    send_ = controlThread("", "fw_base_send");
+    commands_ = control_thread.empty() ? send_ : CallbackThread::shared(control_thread);
+    ros::NodeHandle send_nh = send_->handle(nh);
+    cmd_sub_ = commands_->handle(nh).subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     running_ = true;
     rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
     // With ~phase_lock the send tick's phase follows the commands' (core::SendPhase): each 0x111 goes out
@@ -137,7 +143,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     // is disabled and the timer is never re-armed.
     phase_ = core::SendPhase(1.0 / rate_, phase_lock_ ? send_delay_ : -1.0, 0.1, 0.5, send_delay_max_);
     // the base watchdog stays strict: a late tick counts its lateness (the base is the last line)
-    timer_.start(control_, control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    timer_.start(*send_, send_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     slow_timer_.start(nh, 0.1, [this](double /*lateness*/) { slowTick(); });
   }
 
@@ -321,7 +327,8 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   }
 
   static constexpr double kStartHold = 1.0;  // [s]
-  CallbackThread control_;  // first, so it is destroyed last: the subscription and the timer on it go before it
+  // first, so they are let go last: the subscription and the timer on them go before them
+  std::shared_ptr<CallbackThread> send_, commands_;
   io::RangerDriverConfig cfg_;
   std::unique_ptr<io::CanBus> bus_;
   std::unique_ptr<io::RangerDriver> driver_;

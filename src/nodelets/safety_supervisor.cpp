@@ -33,7 +33,13 @@ namespace fuzzy_walker {
 
 class SafetySupervisorNodelet : public nodelet::Nodelet {
  public:
-  ~SafetySupervisorNodelet() override { control_.stop(); }  // before anything its callbacks touch goes
+  // Before anything its callbacks touch goes: on a shared control thread only this nodelet's callbacks leave it
+  // (each shutdown waits for its callback in progress).
+  ~SafetySupervisorNodelet() override {
+    timer_.stop();
+    cmd_sub_.shutdown();
+    for (ros::Subscriber& s : subs_) s.shutdown();
+  }
 
  private:
   void onInit() override {
@@ -55,11 +61,15 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     state_pub_ = nh.advertise<SafetyState>("safety/state", 10, true);
     server_ = std::make_shared<dynamic_reconfigure::Server<SafetyConfig>>(config_mutex_, pnh);
     server_->setCallback([this](SafetyConfig& c, uint32_t) { reconfigure(c); });
-    // The commands, the handle samples (in their order, as before) and the watchdog tick run on a thread of the
-    // supervisor's own (callback_thread.h); the health, vision and e-stop inputs stay on the nodelet's queue.
-    // Every callback takes config_mutex_.
-    control_.start("fw_supervisor");
-    ros::NodeHandle control_nh = control_.handle(nh);
+    // The commands, the handle samples (in their order, as before) and the watchdog tick run on the control
+    // thread (~control_thread, callback_thread.h): in one manager the controllers' too, so a command runs here
+    // as soon as the controller's step that published it returns; for an empty name a thread of the
+    // supervisor's own. The health, vision and e-stop inputs stay on the nodelet's queue. Every callback takes
+    // config_mutex_.
+    std::string control_thread;
+    pnh.param<std::string>("control_thread", control_thread, "fw_control");
+    control_ = controlThread(control_thread, "fw_supervisor");
+    ros::NodeHandle control_nh = control_->handle(nh);
     cmd_sub_ = control_nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     subs_.push_back(control_nh.subscribe("ft/handle", 20, &SafetySupervisorNodelet::handleCb, this, ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<std_msgs::Bool>("ft/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
@@ -83,7 +93,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this, ros::TransportHints().tcpNoDelay()));
     engage_srv_ = nh.advertiseService("safety/engage_estop", &SafetySupervisorNodelet::engage, this);
     release_srv_ = nh.advertiseService("safety/release_estop", &SafetySupervisorNodelet::release, this);
-    timer_.start(control_, control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    timer_.start(*control_, control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     // the Safety entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("safety");
@@ -259,7 +269,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     last_reason_ = out.reason;
   }
 
-  CallbackThread control_;  // first, so it is destroyed last: the subscriptions and the timer on it go before it
+  std::shared_ptr<CallbackThread> control_;  // first, so it is let go last: the subscriptions and the timer on it go before it
   core::SafetySupervisor supervisor_;
   core::SafetyParams ceiling_;
   core::SafetyInputs in_;

@@ -6,6 +6,7 @@
 #include <boost/make_shared.hpp>
 #include <cmath>
 #include <exception>
+#include <map>
 
 namespace fuzzy_walker {
 namespace {
@@ -25,10 +26,24 @@ std::chrono::steady_clock::duration seconds(double s) {
 
 }  // namespace
 
+std::shared_ptr<CallbackThread> CallbackThread::shared(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<CallbackThread>> threads;  // weak: the last holder ends the thread
+  std::lock_guard<std::mutex> lock(mutex);
+  std::shared_ptr<CallbackThread> t = threads[name].lock();
+  if (!t) {
+    t = std::make_shared<CallbackThread>();
+    t->start(name);
+    threads[name] = t;
+  }
+  return t;
+}
+
 void CallbackThread::start(const std::string& name) {
   if (running_) return;
   running_ = true;
   thread_ = std::thread([this] { loop(); });
+  thread_id_ = thread_.get_id();
   pthread_setname_np(thread_.native_handle(), name.substr(0, 15).c_str());
 }
 
@@ -38,15 +53,18 @@ void CallbackThread::loop() {
     double lateness = 0.0, wait = kIdleWait;
     {
       std::lock_guard<std::mutex> lock(periodic_mutex_);
-      if (tick_) {
+      auto next = std::min_element(periodic_.begin(), periodic_.end(),
+                                   [](const Periodic& a, const Periodic& b) { return a.due < b.due; });
+      if (next != periodic_.end()) {
         const Clock::time_point now = Clock::now();
-        if (now >= due_) {
-          lateness = std::chrono::duration<double>(now - due_).count();
-          due_ += period_;
-          if (due_ <= now) due_ = now + period_;  // a period or more behind: no burst of missed ticks
-          tick = tick_;
+        if (now >= next->due) {
+          lateness = std::chrono::duration<double>(now - next->due).count();
+          next->due += next->period;
+          if (next->due <= now) next->due = now + next->period;  // a period or more behind: no burst of missed ticks
+          tick = next->tick;
+          ticking_ = next->id;
         } else {
-          wait = std::min(wait, std::chrono::duration<double>(due_ - now).count());
+          wait = std::min(wait, std::chrono::duration<double>(next->due - now).count());
         }
       }
     }
@@ -59,8 +77,13 @@ void CallbackThread::loop() {
       } catch (const std::exception& e) {
         ROS_ERROR_THROTTLE(1.0, "CallbackThread: a periodic tick threw: %s", e.what());
       }
-      // What was queued meanwhile runs before the next tick, without waiting: a tick longer than its period
-      // would otherwise leave the queue unserved.
+      {
+        std::lock_guard<std::mutex> lock(periodic_mutex_);
+        ticking_ = 0;
+      }
+      tick_done_.notify_all();
+      // What was queued meanwhile (a command the tick published to a nodelet on this thread, too) runs before
+      // the next tick, without waiting: a tick longer than its period would otherwise leave the queue unserved.
       queue_.callAvailable(ros::WallDuration());
       continue;
     }
@@ -73,32 +96,38 @@ void CallbackThread::loop() {
 
 void CallbackThread::wake() { queue_.addCallback(boost::make_shared<Nothing>(), 0); }
 
-bool CallbackThread::startPeriodic(double period, std::function<void(double)> tick) {
-  if (!validPeriod(period) || !tick) return false;
+CallbackThread::TickId CallbackThread::addPeriodic(double period, std::function<void(double)> tick) {
+  if (!validPeriod(period) || !tick) return 0;
+  TickId id;
   {
     std::lock_guard<std::mutex> lock(periodic_mutex_);
-    period_ = seconds(period);
-    due_ = Clock::now() + period_;
-    tick_ = std::move(tick);
+    id = next_id_++;
+    periodic_.push_back(Periodic{id, std::move(tick), seconds(period), Clock::now() + seconds(period)});
   }
   wake();
-  return true;
+  return id;
 }
 
-bool CallbackThread::rearmPeriodic(double delay) {
+bool CallbackThread::rearmPeriodic(TickId id, double delay) {
   if (!validPeriod(delay)) return false;
   {
     std::lock_guard<std::mutex> lock(periodic_mutex_);
-    period_ = seconds(delay);
-    due_ = Clock::now() + period_;
+    auto p = std::find_if(periodic_.begin(), periodic_.end(), [id](const Periodic& q) { return q.id == id; });
+    if (p == periodic_.end()) return false;
+    p->period = seconds(delay);
+    p->due = Clock::now() + p->period;
   }
   wake();
   return true;
 }
 
-void CallbackThread::stopPeriodic() {
-  std::lock_guard<std::mutex> lock(periodic_mutex_);
-  tick_ = nullptr;
+void CallbackThread::removePeriodic(TickId id) {
+  std::unique_lock<std::mutex> lock(periodic_mutex_);
+  periodic_.erase(std::remove_if(periodic_.begin(), periodic_.end(), [id](const Periodic& q) { return q.id == id; }),
+                  periodic_.end());
+  // from the tick itself (or another callback on this thread) the one in progress is the caller: no wait
+  if (std::this_thread::get_id() == thread_id_) return;
+  tick_done_.wait(lock, [&] { return ticking_ != id; });
 }
 
 void CallbackThread::stop() {
@@ -109,7 +138,17 @@ void CallbackThread::stop() {
     else thread_.join();
   }
   queue_.clear();
-  stopPeriodic();
+  std::lock_guard<std::mutex> lock(periodic_mutex_);
+  periodic_.clear();
+  ticking_ = 0;
+  tick_done_.notify_all();
+}
+
+std::shared_ptr<CallbackThread> controlThread(const std::string& shared_name, const std::string& own_name) {
+  if (!shared_name.empty()) return CallbackThread::shared(shared_name);
+  auto t = std::make_shared<CallbackThread>();
+  t->start(own_name);
+  return t;
 }
 
 }  // namespace fuzzy_walker

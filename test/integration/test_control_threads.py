@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """The control path on threads of its own (callback_thread.h), read back from /proc while walker.launch runs:
-- walker_manager has a thread each for the fuzzy controller, the safety supervisor and the base's send path;
-- each of them wakes for its callbacks (ft/handle at 100 Hz and the 50 Hz tick; cmd/vel at 50 Hz; cmd/safe and
-  the 50 Hz send tick), far more often than the 10 times a second an idle one wakes for its wait's timeout;
-- the baseline controller's thread, with nobody on cmd/admittance, is that idle one.
-A controller whose subscription went back to the nodelet's queue would leave its thread idle and fail here."""
+- walker_manager has one control thread, fw_control, shared by the controllers, the supervisor and the base's
+  command input (~control_thread), and no thread of their own for any of them;
+- it wakes for the control callbacks (ft/handle at 100 Hz, the 50 Hz ticks), far more often than the 10 times a
+  second an idle one wakes for its wait's timeout;
+- the base's send tick keeps a thread of its own, fw_base_send, busy at 50 Hz with nothing else on it: its
+  command timeout is what stops the base if the shared thread hangs (doc/safety.md).
+A control callback back on the nodelet's queue would leave fw_control idle, a nodelet that ignored
+~control_thread would start a thread of its own, and a send tick moved onto fw_control would leave fw_base_send
+idle: each fails here."""
 import os
 import sys
 import time
@@ -18,8 +22,8 @@ from std_msgs.msg import Bool
 
 from walker_test_util import Collector
 
-ACTIVE = ("fw_fuzzy_contro", "fw_supervisor", "fw_base_send")
-IDLE = "fw_admittance_c"
+ACTIVE = ("fw_control", "fw_base_send")
+OWN = ("fw_fuzzy_contro", "fw_admittance_c", "fw_supervisor")  # their threads with an empty ~control_thread
 BUSY_PER_S = 25.0  # wake-ups a second; an idle CallbackThread makes about 10
 
 
@@ -40,7 +44,7 @@ def thread_switches(pid):
 
 
 class ControlThreads(unittest.TestCase):
-    def test_the_control_path_runs_on_its_own_threads(self):
+    def test_the_control_path_shares_one_thread_and_the_send_tick_keeps_its_own(self):
         ft = Collector("ft/healthy", Bool)
         base = Collector("base/healthy", Bool)
         self.assertIsNotNone(ft.wait_for(lambda m: m.data, 30.0), "the F/T stream never became healthy")
@@ -55,11 +59,11 @@ class ControlThreads(unittest.TestCase):
         rates = {n: (b.get(n, 0) - a.get(n, 0)) / span for n in b if n.startswith("fw_")}
         print("walker_manager (pid %d) control threads, wake-ups a second: %s" % (
             pid, ", ".join("%s %.0f" % kv for kv in sorted(rates.items()))))
-        for name in ACTIVE + (IDLE,):
-            self.assertIn(name, b, "no %s thread in walker_manager: %s" % (name, sorted(b)))
         for name in ACTIVE:
+            self.assertIn(name, b, "no %s thread in walker_manager: %s" % (name, sorted(b)))
             self.assertGreater(rates[name], BUSY_PER_S, "%s does not run the control callbacks" % name)
-        self.assertLess(rates[IDLE], BUSY_PER_S, "the idle baseline controller's thread is busy")
+        for name in OWN:
+            self.assertNotIn(name, b, "a thread of its own beside the shared fw_control: %s" % sorted(b))
 
 
 if __name__ == "__main__":

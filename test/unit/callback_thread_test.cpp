@@ -11,6 +11,7 @@
 #include <limits>
 #include <stdexcept>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -111,13 +112,14 @@ TEST(CallbackThread, TicksAtItsPeriodOnItsOwnThreadWithTheirLateness) {
   std::vector<double> lateness;
   std::vector<std::thread::id> ids;
   const auto t0 = std::chrono::steady_clock::now();
-  t.startPeriodic(0.02, [&](double late) {
+  const CallbackThread::TickId id = t.addPeriodic(0.02, [&](double late) {
     std::lock_guard<std::mutex> lock(m);
     lateness.push_back(late);
     ids.push_back(std::this_thread::get_id());
   });
+  ASSERT_NE(id, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  t.stopPeriodic();
+  t.removePeriodic(id);
   const double span = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   std::lock_guard<std::mutex> lock(m);
@@ -132,21 +134,20 @@ TEST(CallbackThread, TicksAtItsPeriodOnItsOwnThreadWithTheirLateness) {
   }
 }
 
-TEST(CallbackThread, NoTickAfterStopPeriodicAndCallbacksStillRunBesideIt) {
+TEST(CallbackThread, NoTickAfterRemovePeriodicAndCallbacksStillRunBesideIt) {
   CallbackThread t;
   t.start("fw_test");
   std::atomic<int> ticks{0}, calls{0};
-  t.startPeriodic(0.01, [&](double) { ++ticks; });
+  const CallbackThread::TickId id = t.addPeriodic(0.01, [&](double) { ++ticks; });
   for (int i = 0; i < 20; ++i) {
     post(t, [&] { ++calls; });
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   ASSERT_TRUE(waitFor([&] { return calls.load() == 20 && ticks.load() >= 3; }, 10.0));
-  t.stopPeriodic();
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a tick that had started when stopPeriodic ran
+  t.removePeriodic(id);  // waits for a tick in progress
   const int stopped_at = ticks;
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  EXPECT_EQ(ticks, stopped_at) << "ticked after stopPeriodic()";
+  EXPECT_EQ(ticks, stopped_at) << "ticked after removePeriodic()";
 }
 
 TEST(CallbackThread, RearmMovesTheNextTickAndTheTickMayRearmItself) {
@@ -155,11 +156,21 @@ TEST(CallbackThread, RearmMovesTheNextTickAndTheTickMayRearmItself) {
   std::atomic<int> ticks{0};
   std::atomic<bool> long_wait{false};
   // a 10 s period: without the rearm no tick would come within the test
-  t.startPeriodic(10.0, [&](double) {
-    ++ticks;
-    if (long_wait) t.rearmPeriodic(10.0);  // from the tick itself, as RangerBase's phase lock does
-  });
-  t.rearmPeriodic(0.01);
+  CallbackThread::TickId id = 0;
+  std::mutex m;  // id is set after addPeriodic returns; the tick may come first
+  {
+    std::lock_guard<std::mutex> lock(m);
+    id = t.addPeriodic(10.0, [&](double) {
+      ++ticks;
+      std::lock_guard<std::mutex> lock(m);
+      if (long_wait) {
+        EXPECT_TRUE(t.rearmPeriodic(id, 10.0));  // from the tick itself, as RangerBase's phase lock does
+      }
+    });
+    ASSERT_NE(id, 0);
+  }
+  ASSERT_TRUE(t.rearmPeriodic(id, 0.01));
+  EXPECT_FALSE(t.rearmPeriodic(id + 1, 0.01)) << "rearmed a tick that does not exist";
   ASSERT_TRUE(waitFor([&] { return ticks.load() >= 5; }, 10.0)) << "rearm did not bring the next tick forward";
   long_wait = true;
   std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the tick that sees long_wait
@@ -174,7 +185,7 @@ TEST(CallbackThread, ALostPeriodIsNotMadeUpInABurst) {
   std::mutex m;
   std::vector<std::chrono::steady_clock::time_point> at;
   std::atomic<bool> stall{true};
-  t.startPeriodic(0.01, [&](double) {
+  const CallbackThread::TickId id = t.addPeriodic(0.01, [&](double) {
     {
       std::lock_guard<std::mutex> lock(m);
       at.push_back(std::chrono::steady_clock::now());
@@ -182,7 +193,7 @@ TEST(CallbackThread, ALostPeriodIsNotMadeUpInABurst) {
     if (stall.exchange(false)) std::this_thread::sleep_for(std::chrono::milliseconds(100));  // ten periods lost
   });
   ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> lock(m); return at.size() >= 6; }, 10.0));
-  t.stopPeriodic();
+  t.removePeriodic(id);
   std::lock_guard<std::mutex> lock(m);
   // After the 100 ms stall the next tick comes at once (late), then the schedule restarts a period later: not
   // the nine missed ones back to back. (One short interval can be an ordinary late tick keeping its phase on a
@@ -200,13 +211,14 @@ TEST(CallbackThread, RefusesAbsurdPeriodsAndKeepsItsSchedule) {
   t.start("fw_test");
   std::atomic<int> ticks{0};
   for (double bad : {0.0, -0.02, 1e-6, std::nan(""), std::numeric_limits<double>::infinity(), 1e6})
-    EXPECT_FALSE(t.startPeriodic(bad, [&](double) { ++ticks; })) << bad;
-  EXPECT_FALSE(t.startPeriodic(0.02, nullptr));
+    EXPECT_EQ(t.addPeriodic(bad, [&](double) { ++ticks; }), 0) << bad;
+  EXPECT_EQ(t.addPeriodic(0.02, nullptr), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(ticks, 0) << "a refused schedule ticked";
-  ASSERT_TRUE(t.startPeriodic(0.01, [&](double) { ++ticks; }));
+  const CallbackThread::TickId id = t.addPeriodic(0.01, [&](double) { ++ticks; });
+  ASSERT_NE(id, 0);
   ASSERT_TRUE(waitFor([&] { return ticks.load() >= 3; }, 10.0));
-  for (double bad : {0.0, -1.0, std::nan("")}) EXPECT_FALSE(t.rearmPeriodic(bad)) << bad;
+  for (double bad : {0.0, -1.0, std::nan("")}) EXPECT_FALSE(t.rearmPeriodic(id, bad)) << bad;
   const int before = ticks;
   ASSERT_TRUE(waitFor([&] { return ticks.load() >= before + 3; }, 10.0)) << "a refused rearm stopped the ticks";
 }
@@ -217,7 +229,7 @@ TEST(CallbackThread, AThrowingOrOverlongTickNeitherEndsTheThreadNorStarvesItsQue
   t.start("fw_test");
   std::atomic<int> ticks{0}, calls{0};
   // every tick throws, and takes longer than its 5 ms period
-  t.startPeriodic(0.005, [&](double) {
+  const CallbackThread::TickId id = t.addPeriodic(0.005, [&](double) {
     ++ticks;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     throw std::runtime_error("tick failed");
@@ -229,7 +241,130 @@ TEST(CallbackThread, AThrowingOrOverlongTickNeitherEndsTheThreadNorStarvesItsQue
   EXPECT_TRUE(waitFor([&] { return calls.load() == 10; }, 10.0)) << "callbacks starved: " << calls;
   const int n = ticks;
   EXPECT_TRUE(waitFor([&] { return ticks.load() > n + 3; }, 10.0)) << "the ticks stopped after a throw";
-  t.stopPeriodic();
+  t.removePeriodic(id);
+}
+
+// A shared thread (the control thread in one manager): several nodelets' ticks, each at its own period, one at a
+// time on the one thread; one leaves without stopping the others.
+TEST(CallbackThread, SeveralTicksShareTheThreadAndOneLeavesAlone) {
+  CallbackThread t;
+  t.start("fw_test");
+  std::mutex m;
+  std::vector<std::thread::id> ids;
+  std::atomic<int> fast{0}, slow{0}, inside{0}, overlap{0};
+  auto body = [&](std::atomic<int>* n) {
+    if (++inside > 1) ++overlap;
+    {
+      std::lock_guard<std::mutex> lock(m);
+      ids.push_back(std::this_thread::get_id());
+    }
+    ++*n;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+    --inside;
+  };
+  const CallbackThread::TickId a = t.addPeriodic(0.01, [&](double) { body(&fast); });
+  const CallbackThread::TickId b = t.addPeriodic(0.04, [&](double) { body(&slow); });
+  ASSERT_NE(a, 0);
+  ASSERT_NE(b, 0);
+  ASSERT_NE(a, b);
+  ASSERT_TRUE(waitFor([&] { return slow.load() >= 10; }, 20.0)) << "the second tick starved: " << slow;
+  // four fast ticks to one slow over the same span; lost periods on a busy machine only lower either count
+  EXPECT_GT(fast.load(), 2 * slow.load()) << fast << " against " << slow;
+  EXPECT_EQ(overlap, 0) << "two ticks ran at once";
+  t.removePeriodic(a);
+  const int fast_left = fast, slow_left = slow;
+  ASSERT_TRUE(waitFor([&] { return slow.load() >= slow_left + 5; }, 20.0)) << "removing one tick stopped the other";
+  EXPECT_EQ(fast, fast_left) << "a removed tick ran";
+  t.removePeriodic(b);
+  std::lock_guard<std::mutex> lock(m);
+  for (const std::thread::id& id : ids) EXPECT_EQ(id, ids[0]);
+}
+
+// A nodelet leaving a shared thread frees its members right after removePeriodic returns: its tick in progress
+// must have finished by then.
+TEST(CallbackThread, RemovePeriodicWaitsForItsTickInProgress) {
+  CallbackThread t;
+  t.start("fw_test");
+  std::atomic<bool> in_tick{false}, finished{false};
+  const CallbackThread::TickId id = t.addPeriodic(0.01, [&](double) {
+    in_tick = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    finished = true;
+  });
+  ASSERT_TRUE(waitFor([&] { return in_tick.load(); }, 10.0));
+  t.removePeriodic(id);
+  EXPECT_TRUE(finished) << "removePeriodic returned while its tick was running";
+  // from a callback on the thread itself it cannot wait for the thread: it returns, and the tick is gone
+  std::atomic<int> ticks{0};
+  std::atomic<bool> removed{false};
+  CallbackThread::TickId self = 0;
+  std::mutex m;
+  {
+    std::lock_guard<std::mutex> lock(m);
+    self = t.addPeriodic(0.01, [&](double) {
+      ++ticks;
+      std::lock_guard<std::mutex> lock(m);
+      t.removePeriodic(self);
+      removed = true;
+    });
+  }
+  ASSERT_TRUE(waitFor([&] { return removed.load(); }, 10.0)) << "a tick removing itself hung";
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(ticks, 1);
+}
+
+// A message published from a callback on the thread, to a subscriber on the same thread (the controller's command
+// to the supervisor), runs right after that callback on the same thread, whatever else comes meanwhile.
+TEST(CallbackThread, ACallbackQueuedFromOneOnTheThreadRunsNextOnIt) {
+  CallbackThread t;
+  t.start("fw_test");
+  std::mutex m;
+  std::vector<int> order;
+  std::vector<std::thread::id> ids;
+  auto note = [&](int i) {
+    std::lock_guard<std::mutex> lock(m);
+    order.push_back(i);
+    ids.push_back(std::this_thread::get_id());
+  };
+  post(t, [&] {
+    note(1);
+    post(t, [&] {
+      note(2);
+      post(t, [&] { note(3); });
+    });
+  });
+  ASSERT_TRUE(waitFor([&] { std::lock_guard<std::mutex> lock(m); return order.size() == 3; }, 10.0));
+  std::lock_guard<std::mutex> lock(m);
+  EXPECT_EQ(order, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(ids[1], ids[0]);
+  EXPECT_EQ(ids[2], ids[0]);
+}
+
+TEST(CallbackThread, SharedByNameIsOneThreadUntilTheLastHolderLetsGo) {
+  std::shared_ptr<CallbackThread> a = CallbackThread::shared("fw_test_shared");
+  std::shared_ptr<CallbackThread> b = CallbackThread::shared("fw_test_shared");
+  std::shared_ptr<CallbackThread> other = CallbackThread::shared("fw_test_other");
+  ASSERT_TRUE(a && b && other);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, other);
+  EXPECT_TRUE(a->running());
+  std::atomic<int> calls{0};
+  post(*a, [&] { ++calls; });
+  ASSERT_TRUE(waitFor([&] { return calls.load() == 1; }, 10.0));
+  std::weak_ptr<CallbackThread> gone = a;
+  a.reset();
+  EXPECT_FALSE(gone.expired()) << "ended while another holder had it";
+  b.reset();
+  EXPECT_TRUE(gone.expired()) << "outlived its last holder";
+  std::shared_ptr<CallbackThread> again = CallbackThread::shared("fw_test_shared");
+  EXPECT_TRUE(again->running());
+  post(*again, [&] { ++calls; });
+  EXPECT_TRUE(waitFor([&] { return calls.load() == 2; }, 10.0)) << "a shared thread asked for again does not run";
+  // an empty ~control_thread: a thread of the caller's own each time
+  std::shared_ptr<CallbackThread> own1 = controlThread("", "fw_own"), own2 = controlThread("", "fw_own");
+  EXPECT_NE(own1, own2);
+  EXPECT_TRUE(own1->running() && own2->running());
+  EXPECT_EQ(controlThread("fw_test_shared", "fw_own"), again);
 }
 
 }  // namespace

@@ -11,15 +11,24 @@
 // Callbacks on one CallbackThread run one at a time and in order, as on a nodelet's single-threaded queue. A
 // nodelet that also keeps callbacks on its ordinary queue must guard what both touch (the nodelets here take
 // their config mutex in every callback).
+//
+// Shared: the controllers, the supervisor and the base's command input in one manager run on one such thread,
+// `fw_control` (shared(), the nodelets' ~control_thread). A command published from a callback on it is queued
+// on the same queue and runs as soon as that callback returns, so the whole path from ft/handle to the base's
+// command wakes one thread instead of three. The base's send tick keeps a thread of its own: its command
+// timeout stops the base even if the shared thread hangs (doc/safety.md).
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace fuzzy_walker {
 
@@ -46,20 +55,27 @@ class CallbackThread {
   bool running() const { return running_; }
   ros::CallbackQueue* queue() { return &queue_; }
 
-  /// `tick(lateness)` every `period` [s] on this thread, on the monotonic clock, the first one period from now;
-  /// replaces a previous one. `lateness` is how long after its scheduled instant the tick runs [s, >= 0]. A tick
-  /// that falls a whole period behind (a stall, a long callback) runs once, and the schedule starts again one
-  /// period after it: missed ticks are not made up in a burst.
+  /// The process's thread called `name` (its thread name, cut to 15 characters), started by the first caller;
+  /// every caller with the same name gets the same one. It ends when the last holder lets go.
+  static std::shared_ptr<CallbackThread> shared(const std::string& name);
+
+  using TickId = int;  // 0: none
+  /// `tick(lateness)` every `period` [s] on this thread, on the monotonic clock, the first one period from now.
+  /// Several ticks may run on one thread (one per nodelet on a shared thread), one at a time, the earliest due
+  /// first. `lateness` is how long after its scheduled instant the tick runs [s, >= 0]. A tick that falls a whole
+  /// period behind (a stall, a long callback) runs once, and its schedule starts again one period after it:
+  /// missed ticks are not made up in a burst.
   /// Why not a ros::SteadyTimer: roscpp's timer thread wakes about three times per event and then hands the
   /// callback to this thread; here the thread that runs the tick is the one that waits for it.
   /// A tick that throws is logged and the schedule goes on; what is queued meanwhile runs between two ticks.
-  /// False, and nothing changed, for a period that is not finite or outside [0.1 ms, 1 h], or no tick.
-  bool startPeriodic(double period, std::function<void(double)> tick);
-  /// The next tick `delay` [s] from now, then every `delay` (a tick that sets its own phase calls it each time).
-  /// False, and the schedule unchanged, for a delay outside the same range.
-  bool rearmPeriodic(double delay);
-  /// No tick starts after this returns (one in progress may still be running). Safe from a tick or any thread.
-  void stopPeriodic();
+  /// 0, and nothing changed, for a period that is not finite or outside [0.1 ms, 1 h], or no tick.
+  TickId addPeriodic(double period, std::function<void(double)> tick);
+  /// Tick `id` next `delay` [s] from now, then every `delay` (a tick that sets its own phase calls it each time).
+  /// False, and the schedule unchanged, for a delay outside the same range or an id that is not ticking.
+  bool rearmPeriodic(TickId id, double delay);
+  /// Tick `id` does not start again after this returns, and one in progress has finished (unless this is called
+  /// from a callback on this thread, which the thread is running). Safe from any thread; an unknown id is a no-op.
+  void removePeriodic(TickId id);
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -69,10 +85,23 @@ class CallbackThread {
   ros::CallbackQueue queue_;
   std::atomic<bool> running_{false};
   std::thread thread_;
-  std::mutex periodic_mutex_;  // the schedule below: set from any thread, read by this one
-  std::function<void(double)> tick_;
-  Clock::duration period_{};
-  Clock::time_point due_{};
+  struct Periodic {
+    TickId id;
+    std::function<void(double)> tick;
+    Clock::duration period;
+    Clock::time_point due;
+  };
+  std::thread::id thread_id_;
+  std::mutex periodic_mutex_;  // the schedules below: set from any thread, read by this one
+  std::condition_variable tick_done_;  // ticking_ went back to 0
+  std::vector<Periodic> periodic_;
+  TickId next_id_{1};
+  TickId ticking_{0};  // the tick running now
 };
+
+/// The thread a nodelet's control callbacks run on, from its ~control_thread: the process's shared thread of
+/// that name, or, for an empty name, a new thread of the nodelet's own called `own_name` (as in separate
+/// processes, where nothing is shared either way).
+std::shared_ptr<CallbackThread> controlThread(const std::string& shared_name, const std::string& own_name);
 
 }  // namespace fuzzy_walker

@@ -26,12 +26,17 @@ namespace fuzzy_walker {
 template <class Config>
 class ControllerNodelet : public nodelet::Nodelet {
  public:
-  ~ControllerNodelet() override { control_.stop(); }
+  ~ControllerNodelet() override { stopControl(); }
 
  protected:
   /// No handle sample or tick runs after this returns. A derived class whose complete() reads its own members
   /// calls it first in its destructor: the control thread would otherwise run on while they are destroyed.
-  void stopControl() { control_.stop(); }
+  /// (On a shared thread the other nodelets' callbacks go on: only this controller's leave it. Both waits are
+  /// for a callback in progress, which may need config_mutex_, so this is never called holding it.)
+  void stopControl() {
+    timer_.stop();
+    handle_sub_.shutdown();
+  }
   /// Builds the core configuration from `c`; false with the reason if it is inconsistent.
   virtual bool apply(const Config& c, std::string* why) = 0;
   /// Adds what the derived controller knows (e.g. the abduction) to the input of this period.
@@ -62,10 +67,13 @@ class ControllerNodelet : public nodelet::Nodelet {
       NODELET_FATAL("%s: rate must be in [1, 1000] Hz and handle_timeout > 0 s; not starting", getName().c_str());
       return;
     }
-    // ft/handle and the watchdog tick run on a thread of the controller's own (callback_thread.h); the other
-    // callbacks stay on the nodelet's queue, and every callback takes config_mutex_
-    control_.start("fw_" + shortName());
-    control_nh_ = control_.handle(nh);
+    // ft/handle and the watchdog tick run on the control thread (~control_thread, callback_thread.h): shared
+    // with the supervisor and the base's commands in one manager, or the controller's own for an empty name. The
+    // other callbacks stay on the nodelet's queue, and every callback takes config_mutex_.
+    std::string control_thread;
+    pnh.param<std::string>("control_thread", control_thread, "fw_control");
+    control_ = controlThread(control_thread, "fw_" + shortName());
+    control_nh_ = control_->handle(nh);
     if (lazy()) {
       // the connection callbacks run on this nodelet's queue (the samples and the ticks on the control thread)
       ros::SubscriberStatusCallback changed = [this](const ros::SingleSubscriberPublisher&) { updateActive(); };
@@ -94,7 +102,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     handle_.reset();
     controller_.reset();
     handle_sub_ = control_nh_.subscribe("ft/handle", 20, &ControllerNodelet::handleCb, this, ros::TransportHints().tcpNoDelay());
-    timer_.start(control_, control_nh_, 1.0 / rate_, [this](double lateness) { tick(lateness); });
+    timer_.start(*control_, control_nh_, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     active_ = true;
   }
 
@@ -244,7 +252,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   }
 
   // declared before the subscription and the timer on its queue, so they are destroyed before it
-  CallbackThread control_;
+  std::shared_ptr<CallbackThread> control_;
   ros::NodeHandle control_nh_;
   std::shared_ptr<dynamic_reconfigure::Server<Config>> server_;
   core::ReconfigureGuard<Config> guard_{Config::__getDefault__()};

@@ -31,6 +31,10 @@ inline bool freshWithin(double now, double received, double lateness, double tim
 /// clock (which then ticks at the simulated rate). The callback gets how late it runs [s, >= 0].
 class GuardTimer {
  public:
+  GuardTimer() = default;
+  GuardTimer(const GuardTimer&) = delete;
+  GuardTimer& operator=(const GuardTimer&) = delete;
+  ~GuardTimer() { stop(); }  // the thread it ticks on outlives it (declared before it in the nodelets)
   template <class Callback>
   void start(ros::NodeHandle& nh, double period, Callback cb) {
     if (ros::Time::isSimTime()) {
@@ -52,9 +56,11 @@ class GuardTimer {
       ros::NodeHandle on_thread = thread.handle(nh);
       start(on_thread, period, cb);
     } else {
+      stop();  // one tick per GuardTimer, also when it is started again
       thread_ = &thread;
       // the nodelets check their rates first; a period refused here would leave no watchdog, so say so
-      if (!thread.startPeriodic(period, cb)) ROS_FATAL("GuardTimer: period %g s refused: no watchdog tick", period);
+      tick_ = thread.addPeriodic(period, cb);
+      if (!tick_) ROS_FATAL("GuardTimer: period %g s refused: no watchdog tick", period);
     }
   }
   /// The next tick in `delay` [s] from now, then every `delay` until the next rearm (a tick that sets its own
@@ -62,16 +68,19 @@ class GuardTimer {
   void rearm(double delay) {
     if (timer_.isValid()) timer_.setPeriod(ros::Duration(delay), true);
     if (steady_.isValid()) steady_.setPeriod(ros::WallDuration(delay), true);
-    if (thread_) thread_->rearmPeriodic(delay);
+    if (thread_ && tick_) thread_->rearmPeriodic(tick_, delay);
   }
+  /// No tick starts after this returns, and one in progress on another thread has finished.
   void stop() {
     timer_.stop();
     steady_.stop();
-    if (thread_) thread_->stopPeriodic();
+    if (thread_ && tick_) thread_->removePeriodic(tick_);
+    tick_ = 0;
   }
 
  private:
   CallbackThread* thread_{nullptr};
+  CallbackThread::TickId tick_{0};
   ros::Timer timer_;
   ros::SteadyTimer steady_;
 };
