@@ -31,9 +31,21 @@ REACTION = 0.1 + 0.03  # the 100 ms budget plus one delivery hop and a period of
 
 
 def arrivals(collector, t0, value):
-    """(arrival time, value) of the messages received since t0."""
+    """(arrival time, stamp, value) of the messages received since t0."""
     with collector.lock:
-        return [(t, value(m)) for t, m in collector.items if t >= t0]
+        return [(t, m.header.stamp.to_sec(), value(m)) for t, m in collector.items if t >= t0]
+
+
+def within_rate(ramp, limit, what):
+    """Each step of `ramp` ((arrival, stamp, value), in order) within `limit` per second of the time between the
+    two commands, with 10 ms for the jitter. That time is the supervisor's (it integrates over the time between
+    the commands it judges), which this process sees twice: as the arrivals here, which a busy machine can delay
+    and then deliver back to back, and as the stamps (each command's newest sensor sample, taken before the
+    supervisor ran), which a late sample shortens. A too-steep ramp exceeds both; one late delivery only one."""
+    for (ta, sa, a), (tb, sb, b) in zip(ramp, ramp[1:]):
+        span = max(tb - ta, sb - sa)
+        assert b - a <= limit * (span + 0.01) + 1e-6, "%s: %+.4f in %.1f ms (arrivals), %.1f ms (stamps)" % (
+            what, b - a, 1e3 * (tb - ta), 1e3 * (sb - sa))
 
 
 class Safety(unittest.TestCase):
@@ -86,16 +98,14 @@ class Safety(unittest.TestCase):
             self.assertIsNotNone(safe.wait_for(lambda m: abs(m.twist.angular.z) > 0.5, 10.0), "no steering after vision")
             # per command, against the time between their arrivals here (the supervisor integrates over the
             # time between the commands it receives), with 10 ms for the jitter of two deliveries
-            turn = arrivals(safe, t1, lambda m: abs(m.twist.angular.z))
-            for (ta, a), (tb, b) in zip(turn, turn[1:]):
-                self.assertLessEqual(b - a, math.radians(180.0) * (tb - ta + 0.01) + 1e-6, "steering came back in a jump")
+            within_rate(arrivals(safe, t1, lambda m: abs(m.twist.angular.z)), math.radians(180.0),
+                        "steering came back in a jump")
             return
         self.assertIsNotNone(safe.wait_for(lambda m: m.twist.linear.x > 0.2, 10.0), "%s: no recovery" % fault)
         ramp = arrivals(safe, t1, lambda m: m.twist.linear.x)
-        moving = [(t, v) for t, v in ramp if v > 0]
-        self.assertTrue(moving and moving[0][1] <= 0.8 * 0.02 * 2 + 1e-6, "did not resume from rest: %s" % ramp[:5])
-        for (ta, a), (tb, b) in zip(moving, moving[1:]):
-            self.assertLessEqual(b - a, 0.8 * (tb - ta + 0.01) + 1e-6, "resumed faster than the acceleration limit")
+        moving = [r for r in ramp if r[2] > 0]
+        self.assertTrue(moving and moving[0][2] <= 0.8 * 0.02 * 2 + 1e-6, "did not resume from rest: %s" % ramp[:5])
+        within_rate(moving, 0.8, "resumed faster than the acceleration limit")
 
 
 if __name__ == "__main__":

@@ -63,7 +63,10 @@ class SendPhase(unittest.TestCase):
             # ceiling) after the expected one, so the median is 2-6.5 ms in both phases. A free-running tick gives a command an age fixed by
             # the two phases, a in one and a +- 10 ms in the other: its median is over 10 ms in one of them.
             self.assertLess(median, 0.0095, "%s: median command age at the frame %.1f ms" % (name, median * 1e3))
-            self.assertGreater(young, 0.8, "%s: only %.0f %% of the frames carry a command <= 10.5 ms old"
+            # Most frames young: a free-running tick leaves almost none young in one of the phases. Not nearly
+            # all: a command this test's publisher sends later than the ceiling misses its frame, which then
+            # carries the one before (20 ms older); on a busy host that was 20 % of the frames in one run.
+            self.assertGreater(young, 0.6, "%s: only %.0f %% of the frames carry a command <= 10.5 ms old"
                                % (name, young * 100))
         # the delay in force, as the diagnostics report it: within the floor and this test's ceiling
         reported = [dict((v.key, v.value) for v in st.values) for m in diagnostics.since(0.0) for st in m.status
