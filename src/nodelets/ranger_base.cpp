@@ -130,7 +130,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     // empty name they come in on the send thread. The battery, diagnostics and the synthetic-source guard stay
     // on the nodelet's queue; what they share is the driver (locked) and the timing (timing_mutex_).
     std::string control_thread;
-    pnh.param<std::string>("control_thread", control_thread, "fw_control");
+    pnh.param<std::string>("control_thread", control_thread, kSharedControlThread);
     send_ = controlThread("", "fw_base_send");
     commands_ = control_thread.empty() ? send_ : CallbackThread::shared(control_thread);
     ros::NodeHandle send_nh = send_->handle(nh);

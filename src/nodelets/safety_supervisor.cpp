@@ -67,7 +67,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     // supervisor's own. The health, vision and e-stop inputs stay on the nodelet's queue. Every callback takes
     // config_mutex_.
     std::string control_thread;
-    pnh.param<std::string>("control_thread", control_thread, "fw_control");
+    pnh.param<std::string>("control_thread", control_thread, kSharedControlThread);
     control_ = controlThread(control_thread, "fw_supervisor");
     ros::NodeHandle control_nh = control_->handle(nh);
     cmd_sub_ = control_nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());

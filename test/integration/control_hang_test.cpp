@@ -79,7 +79,7 @@ TEST(ControlHang, TheBaseStopsOnItsOwnTimeoutWhileTheControlThreadHangs) {
   ASSERT_TRUE(loader.load("/ranger_base", "fuzzy_walker/RangerBase", remappings, argv));
   ASSERT_TRUE(loader.load("/sim_base", "fuzzy_walker/SimRangerBase", remappings, argv));
   // the same thread RangerBase's command subscription is on (its ~control_thread default)
-  std::shared_ptr<fuzzy_walker::CallbackThread> control = fuzzy_walker::CallbackThread::shared("fw_control");
+  std::shared_ptr<fuzzy_walker::CallbackThread> control = fuzzy_walker::CallbackThread::shared(fuzzy_walker::kSharedControlThread);
 
   ros::Publisher cmd = nh.advertise<geometry_msgs::TwistStamped>("base/cmd", 5);
   std::atomic<bool> sending{true};

@@ -99,6 +99,9 @@ class CallbackThread {
   TickId ticking_{0};  // the tick running now
 };
 
+/// ~control_thread's default: the one control thread of a manager.
+constexpr const char* kSharedControlThread = "fw_control";
+
 /// The thread a nodelet's control callbacks run on, from its ~control_thread: the process's shared thread of
 /// that name, or, for an empty name, a new thread of the nodelet's own called `own_name` (as in separate
 /// processes, where nothing is shared either way).

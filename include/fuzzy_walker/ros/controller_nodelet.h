@@ -71,7 +71,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     // with the supervisor and the base's commands in one manager, or the controller's own for an empty name. The
     // other callbacks stay on the nodelet's queue, and every callback takes config_mutex_.
     std::string control_thread;
-    pnh.param<std::string>("control_thread", control_thread, "fw_control");
+    pnh.param<std::string>("control_thread", control_thread, kSharedControlThread);
     control_ = controlThread(control_thread, "fw_" + shortName());
     control_nh_ = control_->handle(nh);
     if (lazy()) {
