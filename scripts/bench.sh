@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Performance of the whole stack, one table with every target and its verdict: the old and the new F/T path
 # side by side (processing latency, end-to-end latency, command age, CPU, RSS over FW_BENCH_SECONDS, default
-# 60, at nominal rates), fuzzy engine vs fuzzylite (median of 5 runs), F/T lossless rate, pose_detector's ms per frame. About 16 minutes.
+# 60, at nominal rates), fuzzy engine vs fuzzylite (median of 5 runs), F/T lossless rate, pose_detector's ms per frame. About 16–20 minutes.
 # Needs scripts/setup.sh first.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
