@@ -82,12 +82,15 @@ def test_adaptation_follows_a_drifting_posture(tmp_path):
         start, span = bag.get_start_time(), bag.get_end_time() - bag.get_start_time()
         states = [m for _, m, _ in bag.read_messages(topics=["/controller/state"])]
     expected = drift_tracker(states, start, drift / 60.0, FuzzyControllerConfig.defaults["adapt_time_constant"])
-    print("posture drift %g deg/min over a %.0f s session: the adaptation ended at %+.2f deg (largest %.2f; a "
-          "tracker of the true drift, learning when it did, %+.2f), learning %.0f %% of the time" % (
-              drift, span, a["final_offset"], a["max_offset"], expected, 100 * a["learning"]))
-    assert a["learning"] > 0.05
-    assert 0.2 < a["final_offset"] <= drift * span / 60.0 + 0.5  # up, beyond the no-drift spread
-    assert abs(a["final_offset"] - expected) <= 0.25 + 0.25 * expected
+    figures = ("posture drift %g deg/min over a %.0f s session: the adaptation ended at %+.2f deg (largest %.2f; "
+               "a tracker of the true drift, learning when it did, %+.2f), learning %.0f %% of the time" % (
+                   drift, span, a["final_offset"], a["max_offset"], expected, 100 * a["learning"]))
+    print(figures)
+    # Each assertion names the figures, so that a failure in a loaded CI run says which part of the session went
+    # wrong (too little learning time, or learning that did not follow the drift).
+    assert a["learning"] > 0.05, figures
+    assert 0.2 < a["final_offset"] <= drift * span / 60.0 + 0.5, figures  # up, beyond the no-drift spread
+    assert abs(a["final_offset"] - expected) <= 0.25 + 0.25 * expected, figures
     assert "**Adaptation.**" in open(os.path.join(d, "report.md")).read()
 
 
