@@ -96,8 +96,8 @@ class Safety(unittest.TestCase):
         t1 = rospy.get_time()
         if fault == "vision":  # steering comes back, rate-limited (180 deg/s^2)
             self.assertIsNotNone(safe.wait_for(lambda m: abs(m.twist.angular.z) > 0.5, 10.0), "no steering after vision")
-            # per command, against the time between their arrivals here (the supervisor integrates over the
-            # time between the commands it receives), with 10 ms for the jitter of two deliveries
+            # per command, against the time between two commands (within_rate: the larger of their arrivals
+            # here and their stamps), with 10 ms for the jitter of two deliveries
             within_rate(arrivals(safe, t1, lambda m: abs(m.twist.angular.z)), math.radians(180.0),
                         "steering came back in a jump")
             return

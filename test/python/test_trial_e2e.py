@@ -67,11 +67,11 @@ def test_adaptation_follows_a_drifting_posture(tmp_path):
     """The virtual user's posture drifts 1 deg/min upwards after calibration (the option, off by default); the
     online adaptation moves the abduction terms up after it, within the drift the session accumulated.
 
-    The offset it reaches depends on how long, and when, the session walked straight (its learning time: 36-51 %
-    of a session in most runs here, 10-13 % in those where user 5's straight walking under PC swings at about
-    +-40 deg/s, the S yaw-rate miss in the README), so it is held against drift_tracker on the same session
-    rather than only a fixed figure. Without a
-    drift the same session ends within 0.07 deg of zero (largest 0.18 deg; three development runs)."""
+    The offset it reaches depends on how long, and when, the session walked straight: its learning time was 47-51 %
+    of a session in two development runs, 10-13 % in two where user 5's straight walking under PC swung at about
+    +-40 deg/s (the S yaw-rate miss in the README). So it is held against drift_tracker on the same session, not
+    only against a fixed figure. Without a drift the same session ends within 0.07 deg of zero (largest 0.18 deg;
+    three development runs)."""
     import rosbag
     from fuzzy_walker.cfg import FuzzyControllerConfig
     drift = 1.0  # [deg/min]
