@@ -61,24 +61,35 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${OpenCV
 
 # ---------------------------------------------------------------- ROS-free core
 add_library(${PROJECT_NAME}_core
-  src/core/abduction.cpp
+  # shared helpers
   src/core/filters.cpp
-  src/core/admittance.cpp
-  src/core/fuzzy_engine.cpp
-  src/core/user_profile.cpp
-  src/core/walker_controller.cpp
-  src/core/middle_adaptation.cpp
-  src/core/ranger_protocol.cpp
-  src/core/ackermann.cpp
-  src/core/rdt_protocol.cpp
-  src/core/keypoints.cpp
-  src/core/safety.cpp
-  src/core/text_layout.cpp
-  src/core/wrench_tare.cpp
   src/core/step_scheduler.cpp
-  src/core/contact.cpp
-  src/core/handle.cpp
-  src/core/handle_average.cpp
+  src/core/text_layout.cpp
+  # F/T and the handle: RDT codec, tare, the handle quantities, the contact test
+  src/core/ft/rdt_protocol.cpp
+  src/core/ft/wrench_tare.cpp
+  src/core/ft/handle.cpp
+  src/core/ft/handle_average.cpp
+  src/core/ft/contact.cpp
+  # body and posture: keypoints, the shoulder abduction
+  src/core/body/keypoints.cpp
+  src/core/body/abduction.cpp
+  # control: the admittance, the fuzzy system, the steering laws, the controller
+  src/core/control/admittance.cpp
+  src/core/control/fuzzy_engine.cpp
+  src/core/control/user_profile.cpp
+  src/core/control/middle_adaptation.cpp
+  src/core/control/param_source.cpp
+  src/core/control/steering_law.cpp
+  src/core/control/fuzzy_law.cpp
+  src/core/control/admittance_law.cpp
+  src/core/control/walker_controller.cpp
+  # safety: the supervisor's rules
+  src/core/safety/supervisor.cpp
+  # the base: the Ranger protocol, Double-Ackermann, the send tick's phase
+  src/core/base/ranger_protocol.cpp
+  src/core/base/ackermann.cpp
+  src/core/base/send_phase.cpp
 )
 fw_warnings(${PROJECT_NAME}_core)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -fopenmp-simd)

@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include "fuzzy_walker/core/fuzzy_engine.h"
-#include "fuzzy_walker/core/user_profile.h"
+#include "fuzzy_walker/core/control/fuzzy_engine.h"
+#include "fuzzy_walker/core/control/user_profile.h"
 
 using namespace fuzzy_walker::core;
 

@@ -10,10 +10,10 @@ out="$state/fuzz"
 mkdir -p "$out/corpus_$target"
 case "$target" in
   ranger)
-    sources=(test/fuzz/fuzz_ranger_feedback.cpp src/core/ranger_protocol.cpp src/core/ackermann.cpp
+    sources=(test/fuzz/fuzz_ranger_feedback.cpp src/core/base/ranger_protocol.cpp src/core/base/ackermann.cpp
              src/io/can_bus.cpp src/io/ranger_driver.cpp) ;;
   rdt)
-    sources=(test/fuzz/fuzz_rdt_packet.cpp src/core/rdt_protocol.cpp) ;;
+    sources=(test/fuzz/fuzz_rdt_packet.cpp src/core/ft/rdt_protocol.cpp) ;;
   *) echo "unknown target $target (known: ranger, rdt)"; exit 2 ;;
 esac
 cd "$here"

@@ -24,6 +24,7 @@ catkin_add_gtest(${PROJECT_NAME}_core_test
   test/unit/text_layout_test.cpp
   test/unit/wrench_tare_test.cpp
   test/unit/step_scheduler_test.cpp
+  test/unit/send_phase_test.cpp
   test/unit/reconfigure_guard_test.cpp
   test/unit/rdt_client_test.cpp
   test/unit/contact_test.cpp
@@ -39,8 +40,8 @@ list(APPEND FW_EXPECTED_RESULTS gtest-${PROJECT_NAME}_core_test.xml)
 # ThreadSanitizer on the CAN link and the Ranger driver: the io/ sources and their tests built again with
 # -fsanitize=thread; a race report aborts the run (halt_on_error, test/unit/tsan_options.cpp), so no result is
 # written and the test command counts it as failed.
-add_library(${PROJECT_NAME}_io_tsan STATIC src/io/can_bus.cpp src/io/ranger_driver.cpp src/core/ranger_protocol.cpp
-  src/core/ackermann.cpp)
+add_library(${PROJECT_NAME}_io_tsan STATIC src/io/can_bus.cpp src/io/ranger_driver.cpp src/core/base/ranger_protocol.cpp
+  src/core/base/ackermann.cpp)
 target_compile_options(${PROJECT_NAME}_io_tsan PRIVATE -fsanitize=thread -O1 -g)
 fw_warnings(${PROJECT_NAME}_io_tsan)
 catkin_add_gtest(${PROJECT_NAME}_tsan_test test/unit/main.cpp test/unit/tsan_options.cpp test/unit/can_bus_test.cpp

@@ -22,7 +22,7 @@ namespace io {
 
 namespace {
 // A standard data frame as the kernel's struct can_frame, both ways (SocketCAN and the unix wire carry the same)
-bool encode(const core::CanFrame& f, struct can_frame* cf) {
+bool encode(const io::CanFrame& f, struct can_frame* cf) {
   if (f.dlc > 8 || f.id > CAN_SFF_MASK) return false;
   std::memset(cf, 0, sizeof(*cf));
   cf->can_id = f.id;
@@ -31,7 +31,7 @@ bool encode(const core::CanFrame& f, struct can_frame* cf) {
   return true;
 }
 
-void decode(const struct can_frame& cf, core::CanFrame* f) {
+void decode(const struct can_frame& cf, io::CanFrame* f) {
   f->id = cf.can_id & CAN_SFF_MASK;
   f->dlc = cf.can_dlc > 8 ? 8 : cf.can_dlc;
   f->data.fill(0);
@@ -99,7 +99,7 @@ bool SocketCanBus::isOpen() const {
   return fd_ >= 0 && !link_lost_;
 }
 
-bool SocketCanBus::send(const core::CanFrame& f) {
+bool SocketCanBus::send(const io::CanFrame& f) {
   struct can_frame cf;
   if (!encode(f, &cf)) return false;
   std::lock_guard<std::mutex> lock(mutex_);
@@ -113,7 +113,7 @@ bool SocketCanBus::send(const core::CanFrame& f) {
 
 // Only the owning thread calls this (and open/close), so reading fd_ here races with nothing; the lock is taken
 // only to close.
-CanRead SocketCanBus::receive(core::CanFrame* f, int timeout_ms, uint32_t* detail) {
+CanRead SocketCanBus::receive(io::CanFrame* f, int timeout_ms, uint32_t* detail) {
   int fd;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -203,7 +203,7 @@ bool UnixWireBus::isOpen() const {
   return fd_ >= 0;
 }
 
-bool UnixWireBus::send(const core::CanFrame& f) {
+bool UnixWireBus::send(const io::CanFrame& f) {
   struct can_frame cf;
   if (!encode(f, &cf)) return false;
   sockaddr_un peer;
@@ -215,7 +215,7 @@ bool UnixWireBus::send(const core::CanFrame& f) {
          static_cast<ssize_t>(sizeof(cf));
 }
 
-CanRead UnixWireBus::receive(core::CanFrame* f, int timeout_ms, uint32_t*) {
+CanRead UnixWireBus::receive(io::CanFrame* f, int timeout_ms, uint32_t*) {
   int fd;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -264,7 +264,7 @@ std::shared_ptr<InProcessWire> InProcessWire::named(const std::string& name) {
 
 std::unique_ptr<CanBus> InProcessWire::endpoint() { return std::unique_ptr<CanBus>(new InProcessBus(shared_from_this())); }
 
-void InProcessWire::deliver(const Queue* from, const core::CanFrame& f) {
+void InProcessWire::deliver(const Queue* from, const io::CanFrame& f) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (auto& weak : queues_) {
     std::shared_ptr<Queue> q = weak.lock();
@@ -300,13 +300,13 @@ bool InProcessBus::isOpen() const {
   return queue_->open;
 }
 
-bool InProcessBus::send(const core::CanFrame& f) {
+bool InProcessBus::send(const io::CanFrame& f) {
   if (!isOpen() || f.dlc > 8) return false;
   wire_->deliver(queue_.get(), f);
   return true;
 }
 
-CanRead InProcessBus::receive(core::CanFrame* f, int timeout_ms, uint32_t*) {
+CanRead InProcessBus::receive(io::CanFrame* f, int timeout_ms, uint32_t*) {
   std::unique_lock<std::mutex> lock(queue_->mutex);
   if (!queue_->open) return CanRead::Closed;
   if (!queue_->cv.wait_for(lock, std::chrono::milliseconds(timeout_ms),

@@ -11,7 +11,7 @@
 #include "fuzzy_walker/Abduction.h"
 #include "fuzzy_walker/AbductionConfig.h"
 #include "fuzzy_walker/Skeleton.h"
-#include "fuzzy_walker/core/abduction.h"
+#include "fuzzy_walker/core/body/abduction.h"
 #include "fuzzy_walker/core/filters.h"
 #include "fuzzy_walker/ros/conversions.h"
 #include "fuzzy_walker/ros/working_side.h"

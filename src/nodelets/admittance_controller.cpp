@@ -1,26 +1,17 @@
 // The conventional controller (paper, after Sierra et al.): v from the push force through L(s), omega from the
-// handle torque through A(s). Publishes cmd/admittance, so the baseline can be recorded beside the fuzzy command;
-// it runs only while that (or its state) has a subscriber.
+// handle torque through A(s) (core::AdmittanceLaw). Publishes cmd/admittance, so the baseline can be recorded
+// beside the fuzzy command; it runs only while that (or its state) has a subscriber.
 #include <pluginlib/class_list_macros.hpp>
 
 #include "fuzzy_walker/AdmittanceConfig.h"
-#include "fuzzy_walker/core/user_profile.h"
 #include "fuzzy_walker/ros/controller_nodelet.h"
-#include "fuzzy_walker/ros/conversions.h"
 
 namespace fuzzy_walker {
 
 class AdmittanceControllerNodelet : public ControllerNodelet<AdmittanceConfig> {
  private:
-  void onInit() override {
-    controller_.setLaw(core::SteeringLaw::Admittance);
-    start();
-  }
-  bool apply(const AdmittanceConfig& c, std::string* why) override {
-    core::UserProfile p;  // the torque-only law does not use the FIS; any valid one satisfies configure()
-    core::paperProfile(5, &p);
-    return controller_.configure(controllerParams(c), core::makeSystem(p), why);
-  }
+  void onInit() override { start(); }
+  std::string lawName(const AdmittanceConfig&) const override { return "admittance"; }
   std::string commandTopic() const override { return "cmd/admittance"; }
   std::string stateTopic() const override { return "controller/admittance_state"; }
   // Nothing in the walker's graph reads the baseline's command (the supervisor takes cmd/vel): it steps only

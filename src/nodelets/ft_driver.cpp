@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "fuzzy_walker/SampleReceipts.h"
-#include "fuzzy_walker/core/rdt_protocol.h"
-#include "fuzzy_walker/core/wrench_tare.h"
+#include "fuzzy_walker/core/ft/rdt_protocol.h"
+#include "fuzzy_walker/core/ft/wrench_tare.h"
 #include "fuzzy_walker/io/netft_calibration.h"
 #include "fuzzy_walker/io/rdt_client.h"
 #include "fuzzy_walker/io/realtime.h"

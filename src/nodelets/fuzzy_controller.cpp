@@ -1,12 +1,12 @@
-// The paper's controller: v from the push force through L(s), omega from fuzzy(torque, abduction). The steering
-// law is switchable live (controller: fuzzy | admittance) so one session can A/B both on cmd/vel.
+// The paper's controller: v from the push force through L(s), omega from the steering law in force: the fuzzy law
+// over torque and abduction (core::FuzzyLaw), or any registered law by its name (`controller`: fuzzy |
+// admittance), switchable live so one session can A/B them on cmd/vel.
 #include <pluginlib/class_list_macros.hpp>
-#include <sstream>
 #include <std_srvs/Trigger.h>
 
 #include "fuzzy_walker/Abduction.h"
 #include "fuzzy_walker/FuzzyControllerConfig.h"
-#include "fuzzy_walker/core/abduction.h"
+#include "fuzzy_walker/core/body/abduction.h"
 #include "fuzzy_walker/ros/controller_nodelet.h"
 #include "fuzzy_walker/ros/conversions.h"
 #include "fuzzy_walker/ros/working_side.h"
@@ -32,6 +32,7 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
     }
     NODELET_INFO("fuzzy_controller: %s working arm%s", core::sideName(side_),
                  side_ == core::Side::Left ? " (rule table mirrored)" : "");
+    law_context_.side = side_;
     abduction_sub_ = getNodeHandle().subscribe("intent/abduction", 5, &FuzzyControllerNodelet::abductionCb, this,
                                                 ros::TransportHints().tcpNoDelay());
     // a new participant or session on the same launch: the calibrated terms back, the adaptation stays on
@@ -41,31 +42,13 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
 
   bool resetAdaptation(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
-    const double was = controller_.adaptation().offset();
-    controller_.resetAdaptation();
     res.success = true;
-    std::ostringstream m;
-    m << "abduction terms back to the calibration (the adaptation had moved them " << was << " deg)";
-    res.message = m.str();
+    res.message = resetLearning();
     NODELET_INFO("fuzzy_controller: %s", res.message.c_str());
     return true;
   }
 
-  bool apply(const FuzzyControllerConfig& c, std::string* why) override {
-    core::SteeringLaw law;
-    if (!core::parseSteeringLaw(c.controller, &law)) {
-      *why = "controller must be 'fuzzy' or 'admittance' (got '" + c.controller + "')";
-      return false;
-    }
-    const core::FuzzySystem f = fuzzySystem(c, side_);
-    if (!controller_.configure(fuzzyControllerParams(c), f, why)) return false;
-    if (law != controller_.law()) {
-      NODELET_INFO("fuzzy_controller: steering law now %s", c.controller.c_str());
-      controller_.reset();  // the two laws keep different state; start the new one from rest
-    }
-    controller_.setLaw(law);
-    return true;
-  }
+  std::string lawName(const FuzzyControllerConfig& c) const override { return c.controller; }
 
   void abductionCb(const Abduction::ConstPtr& msg) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);  // the step reads it from the F/T callback

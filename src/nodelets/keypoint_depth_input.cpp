@@ -18,7 +18,7 @@
 
 #include "fuzzy_walker/Keypoints2D.h"
 #include "fuzzy_walker/Skeleton.h"
-#include "fuzzy_walker/core/keypoints.h"
+#include "fuzzy_walker/core/body/keypoints.h"
 
 namespace fuzzy_walker {
 

@@ -11,7 +11,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "fuzzy_walker/Skeleton.h"
-#include "fuzzy_walker/core/keypoints.h"
+#include "fuzzy_walker/core/body/keypoints.h"
 #include "fuzzy_walker/ros/conversions.h"
 
 namespace fuzzy_walker {

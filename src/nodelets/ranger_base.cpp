@@ -23,10 +23,11 @@
 
 #include <mutex>
 
-#include "fuzzy_walker/core/ackermann.h"
+#include "fuzzy_walker/core/base/ackermann.h"
 #include "fuzzy_walker/io/can_bus.h"
 #include "fuzzy_walker/io/ranger_driver.h"
 #include "fuzzy_walker/io/realtime.h"
+#include "fuzzy_walker/core/base/send_phase.h"
 #include "fuzzy_walker/core/step_scheduler.h"
 #include "fuzzy_walker/ros/callback_thread.h"
 #include "fuzzy_walker/ros/guard_clock.h"
@@ -41,7 +42,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     running_ = false;
     if (rx_.joinable()) rx_.join();
     if (driver_ && bus_ && bus_->isOpen()) {  // leave the base with an explicit stop, not a stale command
-      core::CanFrame stop;
+      io::CanFrame stop;
       core::encodeMotionCommand(core::MotionCommand(), &stop);
       bus_->send(stop);
     }
@@ -190,7 +191,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
       if (io::setRealtimePriority(realtime_priority_, &why)) NODELET_INFO("ranger_base: receive thread at %s", io::currentScheduling().c_str());
       else NODELET_WARN("ranger_base: receive thread stays at normal priority: %s", why.c_str());
     }
-    core::CanFrame f;
+    io::CanFrame f;
     while (running_) {
       if (!bus_->isOpen()) {
         std::string error;

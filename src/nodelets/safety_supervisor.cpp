@@ -23,7 +23,7 @@
 #include "fuzzy_walker/SafetyConfig.h"
 #include "fuzzy_walker/SafetyState.h"
 #include "fuzzy_walker/core/reconfigure_guard.h"
-#include "fuzzy_walker/core/safety.h"
+#include "fuzzy_walker/core/safety/supervisor.h"
 #include "fuzzy_walker/core/step_scheduler.h"
 #include "fuzzy_walker/ros/conversions.h"
 #include "fuzzy_walker/ros/callback_thread.h"

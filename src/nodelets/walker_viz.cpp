@@ -18,7 +18,7 @@
 #include "fuzzy_walker/ControllerState.h"
 #include "fuzzy_walker/SafetyState.h"
 #include "fuzzy_walker/Skeleton.h"
-#include "fuzzy_walker/core/body18.h"
+#include "fuzzy_walker/core/body/body18.h"
 #include "fuzzy_walker/core/text_layout.h"
 
 namespace fuzzy_walker {

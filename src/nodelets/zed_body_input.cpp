@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "fuzzy_walker/Skeleton.h"
-#include "fuzzy_walker/core/keypoints.h"
+#include "fuzzy_walker/core/body/keypoints.h"
 
 namespace fuzzy_walker {
 

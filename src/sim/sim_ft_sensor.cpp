@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "fuzzy_walker/core/rdt_protocol.h"
+#include "fuzzy_walker/core/ft/rdt_protocol.h"
 
 namespace rdt = fuzzy_walker::core::rdt;
 

@@ -20,8 +20,8 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "fuzzy_walker/CanFrame.h"
-#include "fuzzy_walker/core/ackermann.h"
-#include "fuzzy_walker/core/ranger_protocol.h"
+#include "fuzzy_walker/core/base/ackermann.h"
+#include "fuzzy_walker/core/base/ranger_protocol.h"
 #include "fuzzy_walker/io/can_bus.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 
@@ -91,7 +91,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     if (last_tick_ < 0.0 || dt > 0.1) dt = kStep;
     if (!(dt > 0.0)) dt = 0.0;
     last_tick_ = now;
-    core::CanFrame f;
+    io::CanFrame f;
     while (bus_->receive(&f, 0) == io::CanRead::Frame) {
       if (rx_pub_.getNumSubscribers() > 0) {
         CanFrame::Ptr m(new CanFrame);
@@ -152,7 +152,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     auto be16 = [](double x) { const int16_t v = static_cast<int16_t>(std::lround(x * 1000)); return std::make_pair(uint8_t(uint16_t(v) >> 8), uint8_t(v & 0xff)); };
     const auto l = be16(ms.linear), a = be16(ms.angular), s = be16(ms.steering);
     send({core::ranger::kMotionState, l.first, l.second, a.first, a.second, 0, 0, s.first, s.second});
-    core::CanFrame mode;
+    io::CanFrame mode;
     mode.id = core::ranger::kMotionModeState;
     mode.dlc = 2;
     mode.data[0] = mode_;
@@ -162,7 +162,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   }
 
   void send(std::initializer_list<uint32_t> idAndBytes) {
-    core::CanFrame f;
+    io::CanFrame f;
     auto it = idAndBytes.begin();
     f.id = *it++;
     f.dlc = 8;

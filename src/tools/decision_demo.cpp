@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "fuzzy_walker/core/admittance.h"
+#include "fuzzy_walker/core/control/admittance.h"
 #include "fuzzy_walker/core/filters.h"
-#include "fuzzy_walker/core/fuzzy_engine.h"
-#include "fuzzy_walker/core/user_profile.h"
+#include "fuzzy_walker/core/control/fuzzy_engine.h"
+#include "fuzzy_walker/core/control/user_profile.h"
 
 using namespace fuzzy_walker::core;
 

@@ -6,8 +6,8 @@
 #include <iostream>
 #include <string>
 
-#include "fuzzy_walker/core/fuzzy_engine.h"
-#include "fuzzy_walker/core/user_profile.h"
+#include "fuzzy_walker/core/control/fuzzy_engine.h"
+#include "fuzzy_walker/core/control/user_profile.h"
 
 using namespace fuzzy_walker::core;
 

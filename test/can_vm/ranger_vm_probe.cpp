@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   std::atomic<bool> running{true};
   std::atomic<unsigned long> reopens{0}, closes{0};
   std::thread rx([&] {  // the link's owner
-    core::CanFrame f;
+    io::CanFrame f;
     uint32_t detail = 0;
     bool was_open = true;
     while (running) {

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "fuzzy_walker/core/ranger_protocol.h"
+#include "fuzzy_walker/core/base/ranger_protocol.h"
 #include "fuzzy_walker/io/ranger_driver.h"
 
 using namespace fuzzy_walker;
@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   double t = 0.0;
   // each record: 2 bytes id, 1 byte dlc (any value, also > 8), up to 8 data bytes
   while (size >= 3) {
-    core::CanFrame f;
+    io::CanFrame f;
     f.id = static_cast<uint32_t>(data[0] << 8 | data[1]) & 0x7ff;
     f.dlc = data[2];
     data += 3;

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "fuzzy_walker/core/rdt_protocol.h"
+#include "fuzzy_walker/core/ft/rdt_protocol.h"
 
 using namespace fuzzy_walker::core;
 

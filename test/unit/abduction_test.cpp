@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fuzzy_walker/core/abduction.h"
+#include "fuzzy_walker/core/body/abduction.h"
 
 using namespace fuzzy_walker::core;
 using Eigen::Vector3d;

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fuzzy_walker/core/ackermann.h"
+#include "fuzzy_walker/core/base/ackermann.h"
 
 using namespace fuzzy_walker::core;
 

@@ -4,7 +4,7 @@
 #include <complex>
 #include <random>
 
-#include "fuzzy_walker/core/admittance.h"
+#include "fuzzy_walker/core/control/admittance.h"
 
 using namespace fuzzy_walker::core;
 

@@ -72,8 +72,8 @@ struct FakeCan {
   }
 };
 
-core::CanFrame motion() {
-  core::CanFrame f;
+io::CanFrame motion() {
+  io::CanFrame f;
   f.id = 0x111;
   f.dlc = 8;
   return f;
@@ -90,10 +90,10 @@ TEST(SocketCanBus, SendsAndReceivesWholeFrames) {
   EXPECT_TRUE(bus.send(motion()));
   EXPECT_EQ(can.received(), 1);
   can.injectFrame(0x211);
-  core::CanFrame f;
+  io::CanFrame f;
   ASSERT_EQ(bus.receive(&f, 100), io::CanRead::Frame);
   EXPECT_EQ(f.id, 0x211u);
-  core::CanFrame bad = motion();
+  io::CanFrame bad = motion();
   bad.dlc = 9;
   EXPECT_FALSE(bus.send(bad));  // never sent: a frame longer than CAN allows
 }
@@ -107,7 +107,7 @@ TEST(SocketCanBus, AFailedSendMarksTheLinkAndNeverClosesIt) {
   EXPECT_FALSE(bus.send(motion()));  // the far end is gone
   EXPECT_FALSE(bus.isOpen());        // marked ...
   EXPECT_FALSE(bus.send(motion()));  // ... and nothing more is written
-  core::CanFrame f;
+  io::CanFrame f;
   EXPECT_EQ(bus.receive(&f, 10), io::CanRead::Closed);  // the owner learns it and closes
   std::string error;
   EXPECT_FALSE(bus.open(&error));
@@ -126,7 +126,7 @@ TEST(SocketCanBus, BusDownAndUpWhileFramesAreSent) {
   std::atomic<long> sent_ok{0}, sent_failed{0}, closed_seen{0};
   // the owner: a driver's receive thread
   std::thread owner([&] {
-    core::CanFrame f;
+    io::CanFrame f;
     bool was_open = false;
     while (running) {
       if (!bus.isOpen()) {
@@ -175,8 +175,8 @@ TEST(SocketCanBus, BusDownAndUpWhileFramesAreSent) {
 namespace {
 // a wire name no other test run on this machine uses (abstract names are machine-wide)
 std::string uniqueWire(const char* what) { return std::string(what) + "." + std::to_string(::getpid()); }
-core::CanFrame frame(uint32_t id, uint8_t first) {
-  core::CanFrame f;
+io::CanFrame frame(uint32_t id, uint8_t first) {
+  io::CanFrame f;
   f.id = id;
   f.dlc = 8;
   f.data[0] = first;
@@ -191,7 +191,7 @@ TEST(UnixWireBus, CarriesFramesBothWaysAndFiltersAtTheHost) {
   ASSERT_TRUE(host.open(&error)) << error;
   ASSERT_TRUE(base.open(&error)) << error;
   ASSERT_TRUE(host.send(frame(0x111, 7)));
-  core::CanFrame got;
+  io::CanFrame got;
   ASSERT_EQ(base.receive(&got, 1000), io::CanRead::Frame);
   EXPECT_EQ(got.id, 0x111u);
   EXPECT_EQ(got.data[0], 7);
@@ -251,7 +251,7 @@ TEST(UnixWireBus, DropsDatagramsThatAreNotOneFrame) {
   cf.can_dlc = 2;
   cf.data[0] = 9;
   ASSERT_EQ(::sendto(fd, &cf, sizeof(cf), 0, reinterpret_cast<sockaddr*>(&a), len), 16);
-  core::CanFrame got;
+  io::CanFrame got;
   ASSERT_EQ(host.receive(&got, 1000), io::CanRead::Frame);
   EXPECT_EQ(got.id, 0x291u);
   EXPECT_EQ(got.dlc, 2);

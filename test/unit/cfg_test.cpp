@@ -10,9 +10,12 @@
 #include "fuzzy_walker/AdmittanceConfig.h"
 #include "fuzzy_walker/FuzzyControllerConfig.h"
 #include "fuzzy_walker/SafetyConfig.h"
-#include "fuzzy_walker/core/safety.h"
-#include "fuzzy_walker/core/user_profile.h"
-#include "fuzzy_walker/core/walker_controller.h"
+#include "fuzzy_walker/core/control/admittance_law.h"
+#include "fuzzy_walker/core/control/fuzzy_law.h"
+#include "fuzzy_walker/core/control/user_profile.h"
+#include "fuzzy_walker/core/control/walker_controller.h"
+#include "fuzzy_walker/core/safety/supervisor.h"
+#include "fuzzy_walker/ros/config_params.h"
 #include "fuzzy_walker/ros/conversions.h"
 
 using namespace fuzzy_walker;
@@ -43,21 +46,58 @@ bool endsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
+// The controller and the named law from one config, as ControllerNodelet::apply builds them.
+template <class Config>
+bool build(const Config& c, const std::string& law, core::WalkerController* wc, std::string* why,
+           core::Side side = core::Side::Right) {
+  const ConfigParams<Config> p(c);
+  core::WalkerControllerParams wp;
+  if (!core::readWalkerControllerParams(p, &wp, why) || !wc->configure(wp, why)) return false;
+  core::SteeringContext context;
+  context.side = side;
+  std::shared_ptr<core::SteeringLaw> l(core::makeSteeringLaw(law, context));
+  if (!l) {
+    *why = "no law " + law;
+    return false;
+  }
+  if (!l->configure(p, why)) return false;
+  wc->setLaw(l);
+  return true;
+}
+
+// The fuzzy law's parameters as the config gives them (FAILs the test when it refuses them).
+core::FuzzyLawParams fuzzyParams(const FuzzyControllerConfig& c, core::Side side = core::Side::Right) {
+  core::SteeringContext context;
+  context.side = side;
+  core::FuzzyLaw law(context);
+  std::string why;
+  EXPECT_TRUE(law.configure(ConfigParams<FuzzyControllerConfig>(c), &why)) << why;
+  return law.params();
+}
+
 }  // namespace
 
 TEST(FuzzyControllerCfg, DefaultsAreThePapersUserFiveAndRuleTable) {
   const FuzzyControllerConfig d = FuzzyControllerConfig::__getDefault__();
-  const core::FuzzySystem f = fuzzySystem(d, core::Side::Right);
+  const core::FuzzySystem f = fuzzyParams(d).fis;
   EXPECT_EQ(f.rules, core::paperRules());
   core::UserProfile p;
   ASSERT_TRUE(core::paperProfile(5, &p));
-  const core::UserProfile from_cfg = userProfile(d, core::Side::Right);
-  EXPECT_NEAR(from_cfg.angle_low.center, p.angle_low.center, 1e-9);
-  EXPECT_NEAR(from_cfg.angle_high.center, p.angle_high.center, 1e-9);
-  EXPECT_NEAR(from_cfg.angle_middle.width, p.angle_middle.width, 1e-4);
-  EXPECT_NEAR(from_cfg.torque_positive.center, p.torque_positive.center, 1e-9);
+  const core::FuzzySystem paper = core::makeSystem(p);
+  EXPECT_NEAR(f.angle[core::LOW].center, paper.angle[core::LOW].center, 1e-9);
+  EXPECT_NEAR(f.angle[core::HIGH].center, paper.angle[core::HIGH].center, 1e-9);
+  EXPECT_NEAR(f.angle[core::MIDDLE].width, paper.angle[core::MIDDLE].width, 1e-4);
+  EXPECT_NEAR(f.torque[core::POSITIVE].center, paper.torque[core::POSITIVE].center, 1e-9);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_DOUBLE_EQ(f.steer[k].center, paper.steer[k].center);
+    EXPECT_DOUBLE_EQ(f.steer[k].width, paper.steer[k].width);
+    EXPECT_EQ(f.steer[k].name, paper.steer[k].name);
+  }
+  EXPECT_DOUBLE_EQ(f.steer_max, paper.steer_max);
+  EXPECT_DOUBLE_EQ(f.steer_limit, paper.steer_limit);
   EXPECT_TRUE(core::validate(f).empty()) << core::validate(f);
-  EXPECT_EQ(fuzzySystem(d, core::Side::Left).rules, core::mirrorRules(core::paperRules()));
+  EXPECT_EQ(fuzzyParams(d, core::Side::Left).fis.rules, core::mirrorRules(core::paperRules()));
+  EXPECT_DOUBLE_EQ(fuzzyParams(d).turn_time_constant, core::FuzzyLawParams().turn_time_constant);
 }
 
 TEST(FuzzyControllerCfg, EveryWidthLimitAndAdmittanceTheCfgOffersIsAccepted) {
@@ -72,8 +112,8 @@ TEST(FuzzyControllerCfg, EveryWidthLimitAndAdmittanceTheCfgOffersIsAccepted) {
                                                                                : FuzzyControllerConfig::__getMax__(), n);
       core::WalkerController wc;
       std::string why;
-      EXPECT_TRUE(wc.configure(fuzzyControllerParams(c), fuzzySystem(c, core::Side::Right), &why))
-          << n << " at its cfg " << bound << " is refused by the core: " << why;
+      EXPECT_TRUE(build(c, "fuzzy", &wc, &why)) << n << " at its cfg " << bound << " is refused by the core: " << why;
+      EXPECT_TRUE(build(c, "admittance", &wc, &why)) << n << " at its cfg " << bound << " is refused by the core: " << why;
       ++checked;
     }
   }
@@ -81,14 +121,16 @@ TEST(FuzzyControllerCfg, EveryWidthLimitAndAdmittanceTheCfgOffersIsAccepted) {
   // and what the cfg's width minimum excludes, the core refuses: a width of 0
   FuzzyControllerConfig zero = d;
   zero.angle_middle_width = 0.0;
-  EXPECT_FALSE(core::validate(fuzzySystem(zero, core::Side::Right)).empty());
+  core::FuzzyLaw law;
+  std::string why;
+  EXPECT_FALSE(law.configure(ConfigParams<FuzzyControllerConfig>(zero), &why));
 }
 
 // One name per concept: each adapt_* key reaches its core::MiddleAdaptationParams field, and the cfg's defaults
 // are the core's (off, so a profile run as published is the paper's law).
 TEST(FuzzyControllerCfg, AdaptationKeysAreTheCores) {
   const FuzzyControllerConfig d = FuzzyControllerConfig::__getDefault__();
-  const core::MiddleAdaptationParams core_default, from_cfg = adaptationParams(d);
+  const core::MiddleAdaptationParams core_default, from_cfg = fuzzyParams(d).adaptation;
   EXPECT_FALSE(from_cfg.enabled);
   EXPECT_EQ(from_cfg.enabled, core_default.enabled);
   EXPECT_DOUBLE_EQ(from_cfg.time_constant, core_default.time_constant);
@@ -103,7 +145,7 @@ TEST(FuzzyControllerCfg, AdaptationKeysAreTheCores) {
   c.adapt_max_turn_rate = 7.0;
   c.adapt_min_push = 3.0;
   c.adapt_hold_time = 0.5;
-  const core::MiddleAdaptationParams p = fuzzyControllerParams(c).adaptation;
+  const core::MiddleAdaptationParams p = fuzzyParams(c).adaptation;
   EXPECT_TRUE(p.enabled);
   EXPECT_DOUBLE_EQ(p.time_constant, 11.0);
   EXPECT_DOUBLE_EQ(p.max_offset, 2.5);
@@ -114,45 +156,63 @@ TEST(FuzzyControllerCfg, AdaptationKeysAreTheCores) {
 
 TEST(AdmittanceCfg, EveryRangeIsAccepted) {
   const AdmittanceConfig d = AdmittanceConfig::__getDefault__();
-  core::UserProfile p;
-  core::paperProfile(5, &p);
   for (const std::string& n : names<AdmittanceConfig>())
     for (const auto& bound : {AdmittanceConfig::__getMin__(), AdmittanceConfig::__getMax__()}) {
       if (n == "torque_source") continue;  // a string enum: its values are checked below
       core::WalkerController wc;
       std::string why;
-      EXPECT_TRUE(wc.configure(controllerParams(withParam(d, bound, n)), core::makeSystem(p), &why)) << n << ": " << why;
+      EXPECT_TRUE(build(withParam(d, bound, n), "admittance", &wc, &why)) << n << ": " << why;
     }
+}
+
+// The baseline's config carries only what the admittance law and the controller read: it cannot configure the
+// fuzzy law, and says which key it lacks.
+TEST(AdmittanceCfg, CarriesNoFuzzyConfiguration) {
+  core::WalkerController wc;
+  std::string why;
+  EXPECT_FALSE(build(AdmittanceConfig::__getDefault__(), "fuzzy", &wc, &why));
+  EXPECT_NE(why.find("missing parameter angle_"), std::string::npos) << why;
+  core::AdmittanceLaw law;
+  ASSERT_TRUE(law.configure(ConfigParams<AdmittanceConfig>(AdmittanceConfig::__getDefault__()), &why)) << why;
+  EXPECT_DOUBLE_EQ(law.params().mass, 0.75);
+  EXPECT_DOUBLE_EQ(law.params().damping, 6.0);
+  EXPECT_DOUBLE_EQ(law.params().stiffness, 6.0);
 }
 
 // Every value the torque_source enum offers is one the core takes, the paper's is the default, and a name the
 // core does not know is refused (a dynparam client can send any string).
 template <class Config>
-void checkTorqueSource(const core::FuzzySystem& fis) {
+void checkTorqueSource() {
   Config c = Config::__getDefault__();
   EXPECT_EQ(c.torque_source, "sensor");
   for (const char* v : {"sensor", "grip"}) {
     c.torque_source = v;
     core::WalkerController wc;
     std::string why;
-    EXPECT_TRUE(wc.configure(controllerParams(c), fis, &why)) << v << ": " << why;
+    EXPECT_TRUE(build(c, "admittance", &wc, &why)) << v << ": " << why;
     EXPECT_STREQ(core::torqueSourceName(wc.params().torque_source), v);
   }
   c.torque_source = "wrist";
   core::WalkerController wc;
   std::string why;
-  EXPECT_FALSE(wc.configure(controllerParams(c), fis, &why));
+  EXPECT_FALSE(build(c, "admittance", &wc, &why));
   EXPECT_NE(why.find("torque_source"), std::string::npos) << why;
 }
 
-TEST(FuzzyControllerCfg, TorqueSourceValuesAreTheCores) {
-  checkTorqueSource<FuzzyControllerConfig>(fuzzySystem(FuzzyControllerConfig::__getDefault__(), core::Side::Right));
-}
+TEST(FuzzyControllerCfg, TorqueSourceValuesAreTheCores) { checkTorqueSource<FuzzyControllerConfig>(); }
 
-TEST(AdmittanceCfg, TorqueSourceValuesAreTheCores) {
-  core::UserProfile p;
-  core::paperProfile(5, &p);
-  checkTorqueSource<AdmittanceConfig>(core::makeSystem(p));
+TEST(AdmittanceCfg, TorqueSourceValuesAreTheCores) { checkTorqueSource<AdmittanceConfig>(); }
+
+// The controller's live choice of law is any registered name: the cfg's enum offers exactly those it builds.
+TEST(FuzzyControllerCfg, EveryLawTheEnumOffersIsRegistered) {
+  for (const char* law : {"fuzzy", "admittance"}) {
+    FuzzyControllerConfig c = FuzzyControllerConfig::__getDefault__();
+    c.controller = law;
+    core::WalkerController wc;
+    std::string why;
+    EXPECT_TRUE(build(c, c.controller, &wc, &why)) << law << ": " << why;
+    EXPECT_STREQ(wc.law()->name(), law);
+  }
 }
 
 TEST(SafetyCfg, RangesAreExactlyTheCoresSafeRanges) {

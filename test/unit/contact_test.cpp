@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fuzzy_walker/core/contact.h"
+#include "fuzzy_walker/core/ft/contact.h"
 
 using namespace fuzzy_walker::core;
 

@@ -5,8 +5,8 @@
 #include <iomanip>
 #include <random>
 
-#include "fuzzy_walker/core/fuzzy_engine.h"
-#include "fuzzy_walker/core/user_profile.h"
+#include "fuzzy_walker/core/control/fuzzy_engine.h"
+#include "fuzzy_walker/core/control/user_profile.h"
 
 using namespace fuzzy_walker::core;
 

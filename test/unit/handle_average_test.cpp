@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-#include "fuzzy_walker/core/handle_average.h"
+#include "fuzzy_walker/core/ft/handle_average.h"
 
 using fuzzy_walker::core::Contact;
 using fuzzy_walker::core::HandleAverager;

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "fuzzy_walker/core/handle.h"
+#include "fuzzy_walker/core/ft/handle.h"
 
 using namespace fuzzy_walker::core;
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "fuzzy_walker/core/keypoints.h"
+#include "fuzzy_walker/core/body/keypoints.h"
 
 using namespace fuzzy_walker::core;
 

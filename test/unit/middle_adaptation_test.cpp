@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fuzzy_walker/core/middle_adaptation.h"
-#include "fuzzy_walker/core/user_profile.h"
-#include "fuzzy_walker/core/walker_controller.h"
+#include "fuzzy_walker/core/control/middle_adaptation.h"
+#include "fuzzy_walker/core/control/user_profile.h"
+#include "fuzzy_walker/core/control/fuzzy_law.h"
+#include "fuzzy_walker/core/control/walker_controller.h"
 
 using namespace fuzzy_walker::core;
 
@@ -112,8 +113,9 @@ TEST(MiddleAdaptation, ANewCalibrationOrSwitchingOffStartsOver) {
 }
 
 TEST(MiddleAdaptation, AbsurdParametersAreRefused) {
-  WalkerControllerParams p;
-  WalkerController c;
+  FuzzyLawParams p;
+  p.fis = user5();
+  FuzzyLaw c;
   std::string why;
   for (auto bad : {+[](MiddleAdaptationParams* a) { a->time_constant = 0.0; },
                    +[](MiddleAdaptationParams* a) { a->max_offset = NAN; },
@@ -122,7 +124,7 @@ TEST(MiddleAdaptation, AbsurdParametersAreRefused) {
                    +[](MiddleAdaptationParams* a) { a->hold_time = -0.5; }}) {
     p.adaptation = MiddleAdaptationParams();
     bad(&p.adaptation);
-    EXPECT_FALSE(c.configure(p, user5(), &why));
+    EXPECT_FALSE(c.configure(p, &why));
     EXPECT_NE(why.find("adaptation"), std::string::npos) << why;
   }
 }
@@ -138,12 +140,18 @@ TEST(MiddleAdaptation, TheControllerFollowsASlowDriftNotATurn) {
   in.contact = Contact::Held;
   in.push_force = 16.0;
   in.yaw_torque = f.torque[NEUTRAL].center;  // no deliberate twist
-  WalkerControllerParams p;
+  FuzzyLawParams fixed_params, p;
+  fixed_params.fis = p.fis = f;
   p.adaptation.enabled = true;
-  WalkerController fixed, adapting;
+  auto fixed_law = std::make_shared<FuzzyLaw>(), adapting_law = std::make_shared<FuzzyLaw>();
   std::string why;
-  ASSERT_TRUE(fixed.configure(WalkerControllerParams(), f, &why)) << why;
-  ASSERT_TRUE(adapting.configure(p, f, &why)) << why;
+  ASSERT_TRUE(fixed_law->configure(fixed_params, &why)) << why;
+  ASSERT_TRUE(adapting_law->configure(p, &why)) << why;
+  WalkerController fixed, adapting;
+  ASSERT_TRUE(fixed.configure(WalkerControllerParams(), &why)) << why;
+  ASSERT_TRUE(adapting.configure(WalkerControllerParams(), &why)) << why;
+  fixed.setLaw(fixed_law);
+  adapting.setLaw(adapting_law);
   ControlOutput a, fx;
   double worst = 0.0;  // [deg/s] the adapting law's largest turn
   for (double t = 0; t < 180.0; t += kDt) {
@@ -153,21 +161,24 @@ TEST(MiddleAdaptation, TheControllerFollowsASlowDriftNotATurn) {
     worst = std::max(worst, std::fabs(a.angular) * 180.0 / M_PI);
   }
   EXPECT_GT(fx.angular * 180.0 / M_PI, 15.0) << "the drifted posture should turn the calibrated law";
-  EXPECT_DOUBLE_EQ(fx.middle_centre_deg, cal);
-  EXPECT_NEAR(a.middle_centre_deg, cal + 4.0, 0.3);
-  EXPECT_NEAR(a.middle_centre_deg, cal + adapting.adaptation().offset(), 1e-3);  // the step's, before it learnt
-  EXPECT_DOUBLE_EQ(adapting.engine().system().angle[MIDDLE].center, cal);  // the calibration itself stays
+  EXPECT_DOUBLE_EQ(fx.steering.middle_centre_deg, cal);
+  EXPECT_NEAR(a.steering.middle_centre_deg, cal + 4.0, 0.3);
+  EXPECT_NEAR(a.steering.middle_centre_deg, cal + adapting_law->adaptation().offset(), 1e-3);  // the step's, before it learnt
+  EXPECT_DOUBLE_EQ(adapting_law->engine().system().angle[MIDDLE].center, cal);  // the calibration itself stays
   EXPECT_LT(worst, p.adaptation.max_turn_rate);
   // a stale input resets the laws, not what the adaptation learnt; resetAdaptation() does
   ControlInput stale = in;
   stale.handle_valid = false;
   adapting.step(stale, kDt);
-  EXPECT_NEAR(adapting.adaptation().offset(), 4.0, 0.3);
-  adapting.resetAdaptation();
-  EXPECT_DOUBLE_EQ(adapting.step(in, kDt).middle_centre_deg, cal);
+  EXPECT_NEAR(adapting_law->adaptation().offset(), 4.0, 0.3);
+  EXPECT_NE(adapting_law->resetLearning().find("back to the calibration"), std::string::npos);
+  EXPECT_DOUBLE_EQ(adapting.step(in, kDt).steering.middle_centre_deg, cal);
   // a step of the posture turns the walker, and turning is not learnt from
+  auto stepped_law = std::make_shared<FuzzyLaw>();
+  ASSERT_TRUE(stepped_law->configure(p, &why)) << why;
   WalkerController stepped;
-  ASSERT_TRUE(stepped.configure(p, f, &why)) << why;
+  ASSERT_TRUE(stepped.configure(WalkerControllerParams(), &why)) << why;
+  stepped.setLaw(stepped_law);
   for (double t = 0; t < 60.0; t += kDt) stepped.step(in, kDt);
-  EXPECT_DOUBLE_EQ(stepped.adaptation().offset(), 0.0);
+  EXPECT_DOUBLE_EQ(stepped_law->adaptation().offset(), 0.0);
 }

@@ -11,6 +11,7 @@
 
 using namespace fuzzy_walker;
 using namespace fuzzy_walker::core;
+using fuzzy_walker::io::CanFrame;
 
 namespace {
 

@@ -2,10 +2,11 @@
 
 #include <cmath>
 
-#include "fuzzy_walker/core/ranger_protocol.h"
+#include "fuzzy_walker/core/base/ranger_protocol.h"
 #include "can_frame_helpers.h"
 
 using namespace fuzzy_walker::core;
+using fuzzy_walker::io::CanFrame;
 
 namespace {
 std::array<uint8_t, 8> bytes(std::initializer_list<uint8_t> b) {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "fuzzy_walker/core/rdt_protocol.h"
+#include "fuzzy_walker/core/ft/rdt_protocol.h"
 
 using namespace fuzzy_walker::core::rdt;
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <functional>
 
-#include "fuzzy_walker/core/safety.h"
+#include "fuzzy_walker/core/safety/supervisor.h"
 
 using namespace fuzzy_walker::core;
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "fuzzy_walker/core/user_profile.h"
+#include "fuzzy_walker/core/control/user_profile.h"
 
 using namespace fuzzy_walker::core;
 

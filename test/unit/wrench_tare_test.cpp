@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fuzzy_walker/core/wrench_tare.h"
+#include "fuzzy_walker/core/ft/wrench_tare.h"
 
 using namespace fuzzy_walker::core;
 

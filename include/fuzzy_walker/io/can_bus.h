@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "fuzzy_walker/core/ranger_protocol.h"
+#include "fuzzy_walker/io/can_frame.h"
 
 namespace fuzzy_walker {
 namespace io {
@@ -28,10 +28,10 @@ class CanBus {
   virtual bool isOpen() const = 0;
   /// False if the frame could not be sent (link down, buffer full). A send that finds the link gone marks it,
   /// so that the owner's next receive() reports Closed and the owner reopens it.
-  virtual bool send(const core::CanFrame& frame) = 0;
+  virtual bool send(const io::CanFrame& frame) = 0;
   /// Waits up to timeout_ms for one frame. BusError: an error frame arrived (bus-off, controller problems);
   /// *detail gets the kernel's error class bits. Closed: the link is gone and must be reopened.
-  virtual CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) = 0;
+  virtual CanRead receive(io::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) = 0;
 };
 
 /// Opens the link: a bound, filtered socket that reads and writes whole `struct can_frame`s, or -1 with *error.
@@ -54,8 +54,8 @@ class SocketCanBus : public CanBus {
   bool open(std::string* error) override;
   void close() override;
   bool isOpen() const override;
-  bool send(const core::CanFrame& frame) override;
-  CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
+  bool send(const io::CanFrame& frame) override;
+  CanRead receive(io::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
 
  private:
   std::string interface_;
@@ -82,8 +82,8 @@ class UnixWireBus : public CanBus {
   bool open(std::string* error) override;
   void close() override;
   bool isOpen() const override;
-  bool send(const core::CanFrame& frame) override;
-  CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
+  bool send(const io::CanFrame& frame) override;
+  CanRead receive(io::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
   /// The abstract socket name of one end (without the leading NUL), for messages and tests.
   static std::string address(const std::string& wire, End end);
 
@@ -107,10 +107,10 @@ class InProcessWire : public std::enable_shared_from_this<InProcessWire> {
   struct Queue {
     std::mutex mutex;
     std::condition_variable cv;
-    std::deque<core::CanFrame> frames;
+    std::deque<io::CanFrame> frames;
     bool open{false};
   };
-  void deliver(const Queue* from, const core::CanFrame& f);
+  void deliver(const Queue* from, const io::CanFrame& f);
   std::mutex mutex_;
   std::vector<std::weak_ptr<Queue>> queues_;
 };
@@ -121,8 +121,8 @@ class InProcessBus : public CanBus {
   bool open(std::string* error) override;
   void close() override;
   bool isOpen() const override;
-  bool send(const core::CanFrame& frame) override;
-  CanRead receive(core::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
+  bool send(const io::CanFrame& frame) override;
+  CanRead receive(io::CanFrame* frame, int timeout_ms, uint32_t* detail = nullptr) override;
 
  private:
   std::shared_ptr<InProcessWire> wire_;

@@ -4,8 +4,8 @@
 #include <mutex>
 #include <string>
 
-#include "fuzzy_walker/core/ackermann.h"
-#include "fuzzy_walker/core/ranger_protocol.h"
+#include "fuzzy_walker/core/base/ackermann.h"
+#include "fuzzy_walker/core/base/ranger_protocol.h"
 #include "fuzzy_walker/io/can_bus.h"
 
 namespace fuzzy_walker {
@@ -46,7 +46,7 @@ class RangerDriver {
   /// and the base is stopped, then 0x111 (zero if the command is stale, rejected, or the mode is not settled).
   void tick(double now);
   /// One received frame.
-  void onFrame(const core::CanFrame& frame, double now);
+  void onFrame(const io::CanFrame& frame, double now);
   void onBusError(double now);
   /// Refuses motion for good (until the driver is rebuilt): from now on every 0x111 is a zero frame and the
   /// status is unhealthy with `reason`. For a real base that finds a synthetic input source on its ROS graph.

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "fuzzy_walker/core/rdt_protocol.h"
+#include "fuzzy_walker/core/ft/rdt_protocol.h"
 
 namespace fuzzy_walker {
 namespace io {

@@ -1,6 +1,7 @@
 #pragma once
 // What the two controller nodelets share: input bookkeeping with freshness, the fixed-rate control timer,
-// live reconfiguration that refuses inconsistent sets, and the command/state outputs.
+// live reconfiguration that refuses inconsistent sets, the steering laws (made from the registry by name and
+// configured from the same config, core/control/steering_law.h), and the command/state outputs.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -10,14 +11,16 @@
 #include <algorithm>
 #include <boost/thread/recursive_mutex.hpp>
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include "fuzzy_walker/ControllerState.h"
 #include "fuzzy_walker/HandleInput.h"
 #include "fuzzy_walker/core/reconfigure_guard.h"
 #include "fuzzy_walker/core/step_scheduler.h"
-#include "fuzzy_walker/core/walker_controller.h"
+#include "fuzzy_walker/core/control/walker_controller.h"
 #include "fuzzy_walker/ros/callback_thread.h"
+#include "fuzzy_walker/ros/config_params.h"
 #include "fuzzy_walker/ros/conversions.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 
@@ -37,8 +40,51 @@ class ControllerNodelet : public nodelet::Nodelet {
     timer_.stop();
     handle_sub_.shutdown();
   }
-  /// Builds the core configuration from `c`; false with the reason if it is inconsistent.
-  virtual bool apply(const Config& c, std::string* why) = 0;
+  /// The steering law `c` puts in force (a registered name, core::steeringLawNames()).
+  virtual std::string lawName(const Config& c) const = 0;
+  /// Which arm works, for the laws this controller makes (set before start()).
+  core::SteeringContext law_context_;
+
+  /// The configuration `c` in force: the controller's shared parameters and the law it names, made on first use
+  /// and kept (switching back and forth keeps what a law learnt). False with the reason, and nothing changed, if
+  /// either is unusable.
+  bool apply(const Config& c, std::string* why) {
+    const ConfigParams<Config> params(c);
+    core::WalkerControllerParams wp;
+    if (!core::readWalkerControllerParams(params, &wp, why)) return false;
+    const std::string bad = core::validate(wp);
+    if (!bad.empty()) {
+      *why = bad;
+      return false;
+    }
+    const std::string name = lawName(c);
+    auto it = laws_.find(name);
+    std::shared_ptr<core::SteeringLaw> law = it != laws_.end() ? it->second : std::shared_ptr<core::SteeringLaw>(
+                                                                                  core::makeSteeringLaw(name, law_context_));
+    if (!law) {
+      std::string known;
+      for (const std::string& n : core::steeringLawNames()) known += (known.empty() ? "" : ", ") + n;
+      *why = "no steering law '" + name + "' (registered: " + known + ")";
+      return false;
+    }
+    if (!law->configure(params, why)) return false;
+    controller_.configure(wp, why);  // validated above: cannot fail
+    laws_[name] = law;
+    if (law != controller_.law()) {
+      if (controller_.law()) NODELET_INFO("%s: steering law now %s", getName().c_str(), name.c_str());
+      controller_.setLaw(law);
+    }
+    return true;
+  }
+  /// Every law made so far back to its calibration (a new participant or session); what each says it undid.
+  std::string resetLearning() {
+    std::string said;
+    for (auto& kv : laws_) {
+      const std::string m = kv.second->resetLearning();
+      if (!m.empty()) said += (said.empty() ? "" : "; ") + kv.first + ": " + m;
+    }
+    return said.empty() ? "nothing learnt to reset" : said;
+  }
   /// Adds what the derived controller knows (e.g. the abduction) to the input of this period.
   /// `now` is on the guard clock (guard_clock.h); `tick_lateness`: how late a timer tick runs (0 on a sample).
   /// An input's freshness discounts the larger of it and stallSince() the input's mark (freshWithin()).
@@ -131,7 +177,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     const double rate = span > 0 ? (steps_ - diag_steps_) / span : 0.0;
     last_diag_ = now;
     diag_steps_ = steps_;
-    const bool fuzzy = controller_.law() == core::SteeringLaw::Fuzzy;
+    const std::string law = controller_.law() ? controller_.law()->name() : "none";
     d.add("active", active_);
     if (!active_) {
       d.summary(diagnostic_msgs::DiagnosticStatus::OK, "idle: nobody subscribes to " + cmd_pub_.getTopic() + " or " +
@@ -141,17 +187,17 @@ class ControllerNodelet : public nodelet::Nodelet {
     if (!guard_.applied()) d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no valid configuration: commanding zero");
     else if (steps_ == 0 || rate < 0.5 * rate_) d.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "not stepping at its rate");
     else if (!last_handle_valid_) d.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no handle input: commanding zero");
-    else if (fuzzy && !last_angle_valid_) d.summary(diagnostic_msgs::DiagnosticStatus::WARN, "abduction invalid: straight only");
-    else d.summary(diagnostic_msgs::DiagnosticStatus::OK, std::string(core::steeringLawName(controller_.law())) + " law in force");
-    d.add("law", core::steeringLawName(controller_.law()));
+    else if (last_note_.rfind("abduction invalid", 0) == 0) d.summary(diagnostic_msgs::DiagnosticStatus::WARN, last_note_);
+    else d.summary(diagnostic_msgs::DiagnosticStatus::OK, law + " law in force");
+    d.add("law", law);
     d.add("torque_source", core::torqueSourceName(controller_.params().torque_source));
     d.addf("command_rate_hz", "%.1f", rate);
     d.add("handle_valid", last_handle_valid_);
     d.add("angle_valid", last_angle_valid_);
     d.add("note", last_note_);
     d.add("law_resets", controller_.resets());
-    d.add("adaptation", controller_.params().adaptation.enabled);
-    d.addf("middle_offset_deg", "%.2f", controller_.adaptation().offset());
+    d.add("adaptation", last_steering_.adaptation);
+    d.addf("middle_offset_deg", "%.2f", last_steering_.middle_offset_deg);
   }
 
   // An inconsistent set is refused whole and the configuration in force reported back (core::ReconfigureGuard).
@@ -205,6 +251,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     last_handle_valid_ = in.handle_valid;
     last_angle_valid_ = in.angle_valid;
     last_note_ = out.note;
+    last_steering_ = out.steering;
 
     geometry_msgs::TwistStamped::Ptr cmd(new geometry_msgs::TwistStamped);
     // stamped with the newest sensor sample behind it, so downstream can tell how old the command's data is
@@ -216,7 +263,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
     ControllerState::Ptr s(new ControllerState);
     s->header = cmd->header;
-    s->controller = core::steeringLawName(controller_.law());
+    s->controller = controller_.law() ? controller_.law()->name() : "none";
     s->handle_valid = in.handle_valid;
     s->angle_valid = in.angle_valid;
     s->push_force = in.push_force;
@@ -224,17 +271,17 @@ class ControllerNodelet : public nodelet::Nodelet {
     s->torque_source = core::torqueSourceName(controller_.params().torque_source);
     s->angle_deg = in.angle_deg;
     for (int a = 0; a < 3; ++a)
-      for (int t = 0; t < 3; ++t) s->rule_activation[3 * a + t] = out.fuzzy.activation[a][t];
-    for (int k = 0; k < 5; ++k) s->steer_strength[k] = out.fuzzy.steer_strength[k];
+      for (int t = 0; t < 3; ++t) s->rule_activation[3 * a + t] = out.steering.fuzzy.activation[a][t];
+    for (int k = 0; k < 5; ++k) s->steer_strength[k] = out.steering.fuzzy.steer_strength[k];
     s->linear_x = out.linear;
     s->angular_z_dps = out.angular * 180.0 / M_PI;  // the state message is read by people: deg/s
     s->note = out.note;
     s->contact = static_cast<uint8_t>(in.contact);
     s->resets = static_cast<uint32_t>(controller_.resets());
-    s->adaptation = controller_.params().adaptation.enabled;
-    s->middle_centre_deg = out.middle_centre_deg;
-    s->middle_offset_deg = controller_.adaptation().offset();
-    s->adapting = out.adapting;
+    s->adaptation = out.steering.adaptation;
+    s->middle_centre_deg = out.steering.middle_centre_deg;
+    s->middle_offset_deg = out.steering.middle_offset_deg;
+    s->adapting = out.steering.adapting;
     state_pub_.publish(ControllerState::ConstPtr(s));
   }
 
@@ -271,6 +318,8 @@ class ControllerNodelet : public nodelet::Nodelet {
   unsigned long steps_{0}, diag_steps_{0};
   bool last_handle_valid_{false}, last_angle_valid_{false};
   std::string last_note_;
+  core::SteeringReport last_steering_;
+  std::map<std::string, std::shared_ptr<core::SteeringLaw>> laws_;  // made so far, by name
 };
 
 }  // namespace fuzzy_walker

@@ -18,9 +18,9 @@
 #include <string>
 
 #include "fuzzy_walker/HandleConfig.h"
-#include "fuzzy_walker/core/abduction.h"  // core::Side
-#include "fuzzy_walker/core/handle.h"
-#include "fuzzy_walker/core/handle_average.h"
+#include "fuzzy_walker/core/body/abduction.h"  // core::Side
+#include "fuzzy_walker/core/ft/handle.h"
+#include "fuzzy_walker/core/ft/handle_average.h"
 #include "fuzzy_walker/core/reconfigure_guard.h"
 
 namespace fuzzy_walker {

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "fuzzy_walker/core/abduction.h"
+#include "fuzzy_walker/core/body/abduction.h"
 
 namespace fuzzy_walker {
 
