@@ -44,8 +44,17 @@ add_message_files(FILES Keypoint3D.msg Skeleton.msg Keypoint2D.msg Keypoints2D.m
   ControllerState.msg SafetyState.msg SimUser.msg CommandTiming.msg CanFrame.msg SampleReceipts.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # must precede catkin_package()
-generate_dynamic_reconfigure_options(cfg/FuzzyController.cfg cfg/Admittance.cfg cfg/Abduction.cfg cfg/Safety.cfg
-  cfg/Handle.cfg)
+set(FW_CFGS FuzzyController Admittance Abduction Safety Handle)
+set(FW_CFG_FILES "")
+foreach(c ${FW_CFGS})
+  list(APPEND FW_CFG_FILES cfg/${c}.cfg)
+endforeach()
+generate_dynamic_reconfigure_options(${FW_CFG_FILES})
+# the rows the cfg files share (cfg/walker_params.py): a change there regenerates every config
+foreach(c ${FW_CFGS})
+  add_custom_command(OUTPUT ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_INCLUDE_DESTINATION}/${c}Config.h APPEND
+    DEPENDS ${PROJECT_SOURCE_DIR}/cfg/walker_params.py)
+endforeach()
 
 catkin_package(
   INCLUDE_DIRS include

@@ -9,4 +9,6 @@ float64 yaw_torque         # [N m] about the vertical axis, positive = counter-c
 float64 grip_torque        # [N m] the same, about the working hand's grip: the torque the hand itself applies (the
                            # sensor's minus the lever arm of the push, r x F, with r the grip point in the sensor frame)
 uint8 contact              # CONTACT_*: decided on every sample from push, load and how fast they fall
-float64 effort             # [N] push + load_weight * load, what the contact is decided on
+float64 effort             # [N] push + load_weight * min(load, max_lean), what the contact is decided on
+bool tared                 # a host tare (ft/tare) holds for this F/T stream: taken since it (re)started, accepted
+string side                # the working hand whose grip grip_torque is about (right | left), as the stage read it

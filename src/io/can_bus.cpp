@@ -20,6 +20,8 @@
 namespace fuzzy_walker {
 namespace io {
 
+static_assert(kCanErrorBusOff == CAN_ERR_BUSOFF, "the bus-off class bit is the kernel's");
+
 namespace {
 // A standard data frame as the kernel's struct can_frame, both ways (SocketCAN and the unix wire carry the same)
 bool encode(const io::CanFrame& f, struct can_frame* cf) {
@@ -104,7 +106,9 @@ bool SocketCanBus::send(const io::CanFrame& f) {
   if (!encode(f, &cf)) return false;
   std::lock_guard<std::mutex> lock(mutex_);
   if (fd_ < 0 || link_lost_) return false;
-  const ssize_t n = ::write(fd_, &cf, sizeof(cf));
+  // never blocks under the lock: a full transmit queue (a bus that does not acknowledge, bus-off) is a failed send,
+  // counted by the driver, not a send thread that waits with the lock held
+  const ssize_t n = ::send(fd_, &cf, sizeof(cf), MSG_DONTWAIT | MSG_NOSIGNAL);
   if (n == static_cast<ssize_t>(sizeof(cf))) return true;
   // the interface is gone (down, unplugged): report it; the owner's receive loop closes and reopens the link
   if (errno == ENETDOWN || errno == ENXIO || errno == ENODEV || errno == EPIPE || errno == ECONNRESET) link_lost_ = true;
@@ -211,7 +215,7 @@ bool UnixWireBus::send(const io::CanFrame& f) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (fd_ < 0) return false;
   // ECONNREFUSED: the other end is not bound (not started, or restarting); EAGAIN: its queue is full
-  return ::sendto(fd_, &cf, sizeof(cf), MSG_NOSIGNAL, reinterpret_cast<sockaddr*>(&peer), len) ==
+  return ::sendto(fd_, &cf, sizeof(cf), MSG_NOSIGNAL | MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&peer), len) ==
          static_cast<ssize_t>(sizeof(cf));
 }
 

@@ -24,7 +24,7 @@ void RangerDriver::setCommand(double v, double omega, double now) {
   const bool ends_turn = last_sent_turning_ && cmd_w_ == 0.0;
   if (!ends_motion && !ends_turn) return;
   AckermannCommand cmd;  // zero; straight ahead at the commanded speed if only the turn ended
-  if (!ends_motion && inhibited_.empty() && now >= hold_until_) {
+  if (!ends_motion && inhibited_.empty() && blocked_.empty() && now >= hold_until_) {
     cmd = toDoubleAckermann(cmd_v_, 0.0, config_.geometry, config_.spot_turn, config_.spin_bytes);
     if (!modeOk(cmd.mode)) cmd = AckermannCommand();
   }
@@ -58,15 +58,17 @@ void RangerDriver::tick(double now) {
   std::lock_guard<std::mutex> lock(mutex_);
   const bool system_fresh = now - last_system_ <= config_.feedback_timeout;
   const bool can_mode = system_fresh && st_.feedback.system.control_mode == ranger::CONTROL_CAN;
-  // At power-up and after a reboot or a remote take-over the base is in standby and ignores 0x111.
-  if (!can_mode && now - last_reenable_ >= config_.reenable_period) {
+  // At power-up and after a reboot the base is in standby and ignores 0x111: ask for CAN mode. Not after its
+  // remote took over: handing control back to this program is the operator's act (enableCanMode()), and the
+  // walker is disarmed meanwhile (base_fault latches).
+  if (!can_mode && !remote_latched_ && now - last_reenable_ >= config_.reenable_period) {
     if (bus_.send(encodeControlMode(ranger::CONTROL_CAN, config_.enable_dlc))) ++st_.reenables_sent;
     last_reenable_ = now;
   }
 
   AckermannCommand cmd;  // zero unless a fresh, valid command says otherwise
   const bool fresh = now - cmd_time_ <= config_.cmd_timeout;
-  if (fresh && cmd_valid_ && inhibited_.empty() && now >= hold_until_) {
+  if (fresh && cmd_valid_ && inhibited_.empty() && blocked_.empty() && now >= hold_until_) {
     cmd = toDoubleAckermann(cmd_v_, cmd_w_, config_.geometry, config_.spot_turn, config_.spin_bytes);
     if (cmd.held) ++st_.held_spot_turns;
     if (cmd.turn_limited) ++st_.limited_turns;
@@ -97,11 +99,14 @@ void RangerDriver::onFrame(const CanFrame& frame, double now) {
       return;
     case DecodeResult::SystemState: {
       last_system_ = now;
-      const bool can_mode = st_.feedback.system.control_mode == ranger::CONTROL_CAN;
+      const uint8_t mode = st_.feedback.system.control_mode;
+      const bool can_mode = mode == ranger::CONTROL_CAN;
       if (was_can_mode_ && !can_mode) {
         ++st_.fell_out_of_can_mode;
-        last_reenable_ = -1e9;  // re-enable at the next tick
+        last_reenable_ = -1e9;  // a reboot (standby): re-enable at the next tick
       }
+      // the remote (or another controller on the UART) has the base: it keeps it until an operator hands it back
+      if (mode == ranger::CONTROL_RC || mode == ranger::CONTROL_UART) remote_latched_ = true;
       was_can_mode_ = can_mode;
       return;
     }
@@ -123,10 +128,34 @@ void RangerDriver::holdUntil(double until) {
   hold_until_ = until;
 }
 
-void RangerDriver::onBusError(double now) {
+void RangerDriver::onBusError(double now, uint32_t detail) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++st_.bus_errors;
   last_bus_error_ = now;
+  st_.bus_off = (detail & kCanErrorBusOff) != 0;
+}
+
+bool RangerDriver::enableCanMode(std::string* why) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const uint8_t mode = st_.feedback.system.control_mode;
+  if (mode == ranger::CONTROL_RC || mode == ranger::CONTROL_UART) {
+    if (why) *why = "the remote still has the base (control mode " + std::to_string(mode) +
+                    "): switch its SWB to command mode or switch it off, then ask again";
+    return false;
+  }
+  remote_latched_ = false;
+  last_reenable_ = -1e9;  // at the next tick
+  return true;
+}
+
+void RangerDriver::block(const std::string& reason) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  blocked_ = reason.empty() ? "motion blocked" : reason;
+}
+
+void RangerDriver::unblock() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  blocked_.clear();
 }
 
 RangerStatus RangerDriver::status(double now) const {
@@ -135,14 +164,19 @@ RangerStatus RangerDriver::status(double now) const {
   s.link_open = bus_.isOpen();
   s.feedback_fresh = now - last_system_ <= config_.feedback_timeout;
   s.in_can_mode = s.feedback_fresh && s.feedback.system.control_mode == ranger::CONTROL_CAN;
+  s.remote_took_over = remote_latched_;
   if (!inhibited_.empty()) s.reason = inhibited_;
+  else if (!blocked_.empty()) s.reason = blocked_;
   else if (!s.link_open) s.reason = "CAN link down";
-  else if (now - last_bus_error_ < config_.bus_error_hold) s.reason = "CAN bus error";
+  else if (now - last_bus_error_ < config_.bus_error_hold)
+    s.reason = st_.bus_off ? "CAN bus-off (the interface restarts after its restart-ms, doc/can.md)" : "CAN bus error";
   else if (!s.feedback_fresh) s.reason = "no system state from the base";
   else if (s.feedback.system.vehicle_state != ranger::VEHICLE_NORMAL)
     s.reason = s.feedback.system.vehicle_state == ranger::VEHICLE_ESTOP ? "base e-stop" : "base exception";
   else if (!s.in_can_mode)
-    s.reason = s.feedback.system.control_mode == ranger::CONTROL_RC ? "remote control active" : "base not in CAN mode";
+    s.reason = s.feedback.system.control_mode == ranger::CONTROL_RC ? "remote control active"
+               : remote_latched_ ? "the remote took over: once it hands back, re-enable CAN mode (base/enable_can_mode)"
+                                 : "base not in CAN mode";
   else if (s.feedback.system.error_code != 0) s.reason = "base error code";
   s.healthy = s.reason.empty();
   return s;

@@ -74,6 +74,14 @@ class FtDriverNodelet : public nodelet::Nodelet {
                     "ft/healthy stays false");
       return;
     }
+    // The real sensor runs on real clocks: its silence watchdog and stamps on a simulated clock (a bag played with
+    // --clock, a shared roscore after a simulation) could stand still with the clock while the sensor streams on.
+    if (ros::Time::isSimTime() && !isLoopback(address_)) {
+      NODELET_FATAL("ft_driver: /use_sim_time is true, but %s is a real sensor: refusing to start (walker.launch sets "
+                    "/use_sim_time false; on a shared master, set it false and restart): ft/healthy stays false",
+                    address_.c_str());
+      return;
+    }
     start_command_ = mode == "buffered" ? rdt::kStartBuffered : rdt::kStartRealtime;
     // a simulated clock can lag the sensor's records (delivered late), the wall clock cannot
     clock_ = rdt::SampleClock(ft_rate_, ros::Time::isSimTime());
@@ -118,6 +126,11 @@ class FtDriverNodelet : public nodelet::Nodelet {
   }
 
   bool sendCommand(uint16_t command) { return client_.send(command); }
+
+  // A simulated sensor answers on loopback (127.0.0.0/8, localhost); anything else is a real one.
+  static bool isLoopback(const std::string& address) {
+    return address == "localhost" || address.rfind("127.", 0) == 0 || address == "::1";
+  }
 
   // Silence is judged on the guard clock (guard_clock.h): monotonic on the walker, so a wall-clock step cannot
   // make a silent sensor look alive; the simulated clock in a simulation, where the simulated sensor's records
@@ -218,6 +231,8 @@ class FtDriverNodelet : public nodelet::Nodelet {
     }
     if (kind == rdt::SequenceTracker::Kind::Duplicate || kind == rdt::SequenceTracker::Kind::Late) return;
     if (kind == rdt::SequenceTracker::Kind::First && r.rdt_sequence == 1) clock_.restart();
+    // a new stream (the sensor power-cycled or the stream was started again) may carry another bias
+    if (kind == rdt::SequenceTracker::Kind::First && stage_) stage_->streamRestarted("a new RDT stream");
     status_ = r.status;
     last_record_ = arrived;
     ++records_;

@@ -19,6 +19,17 @@ bool HandleStage::init(ros::NodeHandle& nh, ros::NodeHandle& pnh, std::string* w
   pnh.param("force_sign", geometry_.force_sign, 1.0);
   pnh.param("torque_sign", geometry_.torque_sign, 1.0);
   pnh.param("handle_rate", handle_rate_, 0.0);
+  // what a tare accepts (core::TareLimits): the defaults suit a sensor tared on its own first (ft/sensor_tare),
+  // so the host bias is a residual; a load on the handle, or a hand's tremor, is refused
+  pnh.param("tare_max_force_sd", tare_limits_.max_force_sd, 1.0);
+  pnh.param("tare_max_torque_sd", tare_limits_.max_torque_sd, 0.1);
+  pnh.param("tare_max_force", tare_limits_.max_force, 10.0);
+  pnh.param("tare_max_torque", tare_limits_.max_torque, 1.0);
+  pnh.param("stream_gap", stream_gap_, 0.5);
+  if (!core::validate(tare_limits_).empty() || !std::isfinite(stream_gap_) || !(stream_gap_ > 0.0)) {
+    *why = "tare_max_* must be finite and >= 0 (0: no limit), stream_gap > 0 s";
+    return false;
+  }
   // the supervisor's and the controllers' freshness limits are 0.1 s: three output periods must fit in them
   if (!std::isfinite(handle_rate_) || (handle_rate_ != 0.0 && (handle_rate_ < 30.0 || handle_rate_ > 2000.0)) ||
       !gate_.configure(handle_rate_)) {
@@ -44,8 +55,40 @@ bool HandleStage::init(ros::NodeHandle& nh, ros::NodeHandle& pnh, std::string* w
   wrench_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("ft/wrench", 10);
   handle_pub_ = nh.advertise<HandleInput>("ft/handle", 10);
   tare_srv_ = nh.advertiseService("ft/tare", &HandleStage::tare, this);
+  if (!readCeiling(pnh, why)) return false;
   server_ = std::make_shared<dynamic_reconfigure::Server<HandleConfig>>(mutex_, pnh);
   server_->setCallback([this](HandleConfig& c, uint32_t) { reconfigure(c); });
+  return true;
+}
+
+namespace {
+core::ContactParams contactParams(const HandleConfig& x) {
+  core::ContactParams p;
+  p.load_weight = x.contact_load_weight;
+  p.max_lean = x.contact_max_lean;
+  p.hold_effort = x.contact_hold_effort;
+  p.doubt_effort = x.contact_doubt_effort;
+  p.drop_rate = x.contact_drop_rate;
+  p.rate_window = x.contact_rate_window;
+  p.release_time = x.contact_release_time;
+  p.hold_time = x.contact_hold_time;
+  return p;
+}
+}  // namespace
+
+// The launch ceiling of the contact test (core::checkCeiling): ~ceiling/<cfg key>, read once; a key not given is
+// capped at its value at launch.
+bool HandleStage::readCeiling(ros::NodeHandle& pnh, std::string* why) {
+  HandleConfig launch = HandleConfig::__getDefault__();
+  launch.__fromServer__(pnh);
+  HandleConfig ceiling = launch;
+  ceiling.__fromServer__(ros::NodeHandle(pnh, "ceiling"));
+  ceiling_ = contactParams(ceiling);
+  const std::string bad = core::validate(ceiling_);
+  if (!bad.empty()) {
+    *why = "~ceiling is not a usable contact test (" + bad + ")";
+    return false;
+  }
   return true;
 }
 
@@ -55,15 +98,9 @@ void HandleStage::reconfigure(HandleConfig& c) {
   boost::recursive_mutex::scoped_lock lock(mutex_);
   std::string why;
   auto apply = [this](const HandleConfig& x, std::string* w) {
-    core::ContactParams p;
-    p.load_weight = x.contact_load_weight;
-    p.hold_effort = x.contact_hold_effort;
-    p.doubt_effort = x.contact_doubt_effort;
-    p.drop_rate = x.contact_drop_rate;
-    p.rate_window = x.contact_rate_window;
-    p.release_time = x.contact_release_time;
-    p.hold_time = x.contact_hold_time;
-    return model_.contact().configure(p, w);
+    const core::ContactParams p = contactParams(x);
+    *w = core::checkCeiling(p, ceiling_);
+    return w->empty() && model_.contact().configure(p, w);
   };
   if (!guard_.update(c, apply, &why)) ROS_ERROR("ft_input: contact parameters refused, the ones in force stay: %s", why.c_str());
 }
@@ -105,8 +142,21 @@ double HandleStage::nextDue() {
   return gate_.nextDue();
 }
 
+void HandleStage::streamRestarted(const std::string& why) {
+  boost::recursive_mutex::scoped_lock lock(mutex_);
+  if (tared_) ROS_WARN("ft_input: the F/T stream restarted (%s): the host tare is void; tare again (ft/tare)", why.c_str());
+  tared_ = false;
+  model_.tare().setSamples(static_cast<std::size_t>(tare_samples_));  // a tare averages this stream's samples only
+}
+
 bool HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame) {
   boost::recursive_mutex::scoped_lock lock(mutex_);
+  // a gap this long is a new stream (a sensor that came back may carry another bias); on the guard clock, so a
+  // stalled simulation is no gap
+  const double arrival = guardNow();
+  if (last_arrival_ >= 0.0 && (arrival - last_arrival_ > stream_gap_ || arrival < last_arrival_))
+    streamRestarted("no sample for " + std::to_string(arrival - last_arrival_) + " s");
+  last_arrival_ = arrival;
   const bool geometry = haveGeometry(frame);
   core::Wrench6 tared;
   core::HandleSample h;
@@ -134,16 +184,22 @@ bool HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, cons
   m->grip_torque = h.grip_torque;
   m->contact = static_cast<uint8_t>(h.contact);
   m->effort = h.effort;
+  m->tared = tared_;
+  m->side = core::sideName(side_);
   handle_pub_.publish(HandleInput::ConstPtr(m));
   return true;
 }
 
-// The bias is the mean of the latest samples, so the call returns at once.
+// The bias is the mean of the latest samples, so the call returns at once. A tare with a load on the handle or a
+// moving one is refused (core::TareLimits) and the previous state stays.
 bool HandleStage::tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   boost::recursive_mutex::scoped_lock lock(mutex_);
   std::string why;
-  res.success = model_.tare().tare(&why);
-  res.message = res.success ? "bias set from " + std::to_string(model_.tare().samples()) + " samples" : why;
+  res.success = model_.tare().tare(&why, tare_limits_);
+  res.message = res.success ? "bias set from " + std::to_string(model_.tare().samples()) + " samples"
+                            : "tare refused: " + why + " (nobody may touch the handle)";
+  if (res.success) tared_ = true;
+  else ROS_WARN("ft_input: %s", res.message.c_str());
   if (res.success) {
     const core::Wrench6& b = model_.tare().bias();
     ROS_INFO("ft_input: tared (force %.2f %.2f %.2f N, torque %.3f %.3f %.3f N m)", b[0], b[1], b[2], b[3], b[4], b[5]);

@@ -129,3 +129,49 @@ TEST(Contact, BunchedStampsDoNotMakeASmallStepSteep) {
   EXPECT_EQ(c.update(7.5, 22.0, t + 2e-6), Contact::Held);
   EXPECT_EQ(c.update(6.0, 14.0, t + 3e-6), Contact::Doubtful);  // but 8 N gone within the window is a release
 }
+
+// A fall onto the handle is no firmer grip: the load counts only up to max_lean, so the effort of a body lying on
+// the bar is that of a lean, and a hand that slips off during the fall (its push gone) is doubted as before.
+TEST(Contact, AFallOntoTheHandleIsNoFirmerGrip) {
+  ContactDetector c;
+  double t = holdFor(c, 0.0, 0.5, 16.0, 15.0);
+  ASSERT_EQ(c.state(), Contact::Held);
+  t = holdFor(c, t, 0.01, 16.0, 600.0);  // the body lands on the bar
+  EXPECT_NEAR(c.effort(), 16.0 + 0.5 * ContactParams().max_lean, 1e-12);
+  ContactDetector lean;
+  holdFor(lean, 0.0, 0.5, 16.0, ContactParams().max_lean);
+  EXPECT_DOUBLE_EQ(c.effort(), lean.effort());
+  // the hand slips off while the load stays: the push's fall is a fall of the effort
+  const Contact after = c.update(0.0, 600.0, t);
+  EXPECT_EQ(after, Contact::Doubtful);
+  ContactParams bad;
+  bad.max_lean = 0.0;
+  EXPECT_FALSE(c.configure(bad));
+}
+
+// The launch ceiling bounds each contact parameter in the direction that holds sooner or releases later.
+TEST(Contact, TheCeilingBoundsEachParameterInItsUnsafeDirection) {
+  const ContactParams ceiling;
+  EXPECT_EQ(checkCeiling(ceiling, ceiling), "");
+  ContactParams safer = ceiling;
+  safer.load_weight = 0.3;
+  safer.hold_effort = 8.0;
+  safer.release_time = 0.05;
+  EXPECT_EQ(checkCeiling(safer, ceiling), "");
+  struct Case { const char* name; void (*loosen)(ContactParams&); };
+  const Case cases[] = {
+      {"contact_load_weight", [](ContactParams& x) { x.load_weight += 0.1; }},
+      {"contact_max_lean", [](ContactParams& x) { x.max_lean += 10.0; }},
+      {"contact_drop_rate", [](ContactParams& x) { x.drop_rate += 10.0; }},
+      {"contact_rate_window", [](ContactParams& x) { x.rate_window += 0.01; }},
+      {"contact_release_time", [](ContactParams& x) { x.release_time += 0.1; }},
+      {"contact_hold_effort", [](ContactParams& x) { x.hold_effort -= 1.0; }},
+      {"contact_doubt_effort", [](ContactParams& x) { x.doubt_effort -= 1.0; }},
+      {"contact_hold_time", [](ContactParams& x) { x.hold_time -= 0.05; }},
+  };
+  for (const Case& c : cases) {
+    ContactParams q = ceiling;
+    c.loosen(q);
+    EXPECT_EQ(checkCeiling(q, ceiling).rfind(c.name, 0), 0u) << c.name << ": " << checkCeiling(q, ceiling);
+  }
+}

@@ -92,6 +92,62 @@ TEST(RangerDriver, ReenablesAfterStandbyOrRemote) {
   EXPECT_EQ(r.driver.status(0.1).reason, "remote control active");
 }
 
+// After the remote took over, CAN mode is never asked for by itself, even once the base is in standby again: the
+// operator hands control back (enableCanMode), refused while the remote still has it.
+TEST(RangerDriver, NeverReenablesAfterTheRemoteTookOverUntilAnOperatorDoes) {
+  Rig r;
+  r.baseReady(0.0);
+  r.driver.tick(0.0);
+  r.drain();
+  r.feed(frame(0x211, {0, ranger::CONTROL_RC, 0, 240, 0, 0, 0, 0}), 0.05);  // the remote takes the base
+  for (double t = 0.06; t < 1.0; t += 0.02) r.driver.tick(t);
+  for (const CanFrame& f : r.drain()) EXPECT_NE(f.id, 0x421u) << "0x421 while the remote has the base";
+  std::string why;
+  EXPECT_FALSE(r.driver.enableCanMode(&why));
+  EXPECT_NE(why.find("remote still has the base"), std::string::npos) << why;
+  for (double t = 1.0; t < 2.0; t += 0.02) {  // the remote hands back: the base reports standby
+    r.feed(frame(0x211, {0, ranger::CONTROL_STANDBY, 0, 240, 0, 0, 0, 0}), t);
+    r.driver.tick(t);
+  }
+  for (const CanFrame& f : r.drain()) EXPECT_NE(f.id, 0x421u) << "0x421 by itself after a remote take-over";
+  const io::RangerStatus s = r.driver.status(2.0);
+  EXPECT_TRUE(s.remote_took_over);
+  EXPECT_FALSE(s.healthy);
+  EXPECT_NE(s.reason.find("re-enable CAN mode"), std::string::npos) << s.reason;
+  ASSERT_TRUE(r.driver.enableCanMode(&why)) << why;
+  r.driver.tick(2.02);
+  auto frames = r.drain();
+  ASSERT_FALSE(frames.empty());
+  EXPECT_EQ(frames[0].id, 0x421u);
+  EXPECT_FALSE(r.driver.status(2.02).remote_took_over);
+  // a reboot after that asks again by itself, as at power-up
+  r.baseReady(2.1);
+  r.feed(frame(0x211, {0, ranger::CONTROL_STANDBY, 0, 240, 0, 0, 0, 0}), 2.2);
+  r.driver.tick(2.22);
+  frames = r.drain();
+  ASSERT_FALSE(frames.empty());
+  EXPECT_EQ(frames[0].id, 0x421u);
+}
+
+// An intruder on the command topic blocks motion (zero frames, unhealthy with the reason) until it is gone.
+TEST(RangerDriver, ABlockedDriverSendsZeroUntilUnblocked) {
+  Rig r;
+  r.baseReady(0.0);
+  r.driver.setCommand(0.4, 0.0, 0.0);
+  r.driver.tick(0.0);
+  EXPECT_EQ(Rig::linear(r.drain().back()), 400);
+  r.driver.block("intruder: /rostopic_123");
+  r.driver.setCommand(0.4, 0.3, 0.01);
+  r.driver.tick(0.02);
+  EXPECT_EQ(Rig::linear(r.drain().back()), 0);
+  EXPECT_EQ(r.driver.status(0.02).reason, "intruder: /rostopic_123");
+  r.driver.unblock();
+  r.driver.setCommand(0.4, 0.0, 0.03);
+  r.driver.tick(0.04);
+  EXPECT_EQ(Rig::linear(r.drain().back()), 400);
+  EXPECT_TRUE(r.driver.status(0.04).healthy);
+}
+
 // A stop, or the end of a turn, goes out when it is commanded, not at the next tick.
 TEST(RangerDriver, AStopOrTheEndOfATurnIsSentAtOnce) {
   Rig r;
@@ -155,6 +211,8 @@ TEST(RangerDriver, HealthReasons) {
   r.feed(frame(0x211, {0, 1, 0, 240, 0, 0, 0, 0}), 1.0);
   r.driver.onBusError(1.0);
   EXPECT_EQ(r.driver.status(1.5).reason, "CAN bus error");
+  r.driver.onBusError(1.0, io::kCanErrorBusOff);
+  EXPECT_NE(r.driver.status(1.5).reason.find("CAN bus-off"), std::string::npos);
   EXPECT_TRUE(r.driver.status(1.15).feedback_fresh);
   r.host->close();
   EXPECT_EQ(r.driver.status(1.1).reason, "CAN link down");

@@ -26,13 +26,35 @@ SafetyInputs healthy(double now, double v = 0.5, double w_dps = 30.0) {
   s.vision_time = now;
   s.base_healthy = true;
   s.base_time = now;
+  s.tared = true;
   return s;
+}
+
+// what the nodelet finds about the launch at an arm request: all as it should be
+ArmRequest fine() {
+  ArmRequest r;
+  r.base_link_ok = r.side_ok = true;
+  r.base_link = "inproc:ranger";
+  r.side = "right";
+  return r;
+}
+
+// The operator arms: the participant stands with the hands off the handle, then grips.
+bool armAt(SafetySupervisor& sup, double now, std::string* answer = nullptr) {
+  SafetyInputs s = healthy(now);
+  s.contact = Contact::Released;
+  s.push_force = 0.0;
+  return sup.arm(s, fine(), answer);
 }
 
 struct Rig {
   SafetySupervisor sup;
   double t{0};
-  Rig() { EXPECT_TRUE(sup.configure(SafetyParams(), nullptr)); }
+  Rig() {
+    EXPECT_TRUE(sup.configure(SafetyParams(), nullptr));
+    std::string answer;
+    EXPECT_TRUE(armAt(sup, t, &answer)) << answer;
+  }
   SafetyOutput drive(double seconds, const std::function<void(SafetyInputs&)>& fault = nullptr) {
     SafetyOutput out;
     for (double end = t + seconds; t < end - 1e-9; t += kDt) {
@@ -186,6 +208,14 @@ TEST(Safety, RefusesParametersOutsideTheSafeRanges) {
   p = SafetyParams();
   p.degraded_max_linear = 1.0;
   EXPECT_FALSE(s.configure(p, &why));
+  p = SafetyParams();
+  p.max_linear = 1.1;  // a walker's speed, at most 1 m/s
+  EXPECT_FALSE(s.configure(p, &why));
+  EXPECT_NE(why.find("max_linear"), std::string::npos);
+  p = SafetyParams();
+  p.max_load = 20.0;  // less than a lean
+  EXPECT_FALSE(s.configure(p, &why));
+  EXPECT_NE(why.find("max_load"), std::string::npos);
   EXPECT_TRUE(s.configure(SafetyParams(), &why));
 }
 
@@ -212,7 +242,15 @@ TEST(Safety, ASecondCommanderIsABadCommand) {
   s.commanders = 2;
   EXPECT_EQ(r.sup.step(s, kDt).reason, "more than one commander");
   r.t += kDt;
-  EXPECT_EQ(r.sup.step(healthy(r.t), kDt).rule, SafetyRule::Ok);  // back to one: resumes from rest
+  // back to one: a second commander latches, so the walker stays still until armed again, then from rest
+  const SafetyOutput after = r.sup.step(healthy(r.t), kDt);
+  EXPECT_EQ(after.rule, SafetyRule::Disarmed);
+  EXPECT_EQ(after.latched, "bad_command: more than one commander");
+  ASSERT_TRUE(armAt(r.sup, r.t));
+  r.t += kDt;
+  const SafetyOutput resumed = r.sup.step(healthy(r.t), kDt);
+  EXPECT_EQ(resumed.rule, SafetyRule::Ok);
+  EXPECT_LE(resumed.linear, 0.8 * kDt + 1e-9);
 }
 
 TEST(Safety, TheCeilingBoundsEachLimitInItsUnsafeDirection) {
@@ -239,6 +277,9 @@ TEST(Safety, TheCeilingBoundsEachLimitInItsUnsafeDirection) {
       {"linear_decel", [](SafetyParams& x) { x.linear_decel -= 0.5; }},
       {"fault_linear_decel", [](SafetyParams& x) { x.fault_linear_decel -= 1.0; }},
       {"fault_angular_decel", [](SafetyParams& x) { x.fault_angular_decel -= 1.0; }},
+      {"max_push", [](SafetyParams& x) { x.max_push += 5.0; }},
+      {"max_load", [](SafetyParams& x) { x.max_load += 10.0; }},
+      {"max_load_rate", [](SafetyParams& x) { x.max_load_rate += 100.0; }},
   };
   for (const Case& c : cases) {
     SafetyParams q = ceiling;
@@ -251,26 +292,234 @@ TEST(Safety, TheCeilingBoundsEachLimitInItsUnsafeDirection) {
   EXPECT_NE(checkCeiling(p, ceiling), "");
 }
 
-// A late tick does not count its own lateness in an input's age: after a 130 ms stall of the process, the F/T
-// sample from just before the stall is still fresh on the late tick; on the next tick, on time, the same sample
-// is stale. A negative or non-finite lateness is no lateness.
-TEST(Safety, ALateTickDoesNotCountItsLatenessInTheInputsAge) {
+// A stall of this stage is excused in an input's age up to max_stall (one control period), and a longer one is a
+// fault that disarms: after a 130 ms stall the F/T sample from just before it is not called fresh, and the walker
+// stops until armed again. A negative or non-finite lateness is no lateness.
+TEST(Safety, AStallIsExcusedUpToOnePeriodAndALongerOneDisarms) {
   Rig r;
   r.drive(3.0);
   SafetyInputs s = healthy(r.t);
-  s.handle_time = r.t - 0.13;
-  s.cmd_time = s.base_time = s.ft_healthy_time = s.vision_time = r.t - 0.13;
-  s.lateness = 0.11;  // the tick was due 110 ms ago
+  s.handle_time = s.cmd_time = s.base_time = s.ft_healthy_time = s.vision_time = r.t - 0.115;
+  s.lateness = 0.019;  // a tick 19 ms late: the 115 ms old sample is 96 ms old on the stage's own time
   EXPECT_EQ(r.sup.step(s, kDt).rule, SafetyRule::Ok);
   for (double bad : {0.0, -1.0, std::nan("")}) {
-    s.lateness = bad;
-    EXPECT_EQ(r.sup.step(s, kDt).rule, SafetyRule::FtStale) << bad;
+    Rig q;
+    q.drive(3.0);
+    SafetyInputs x = healthy(q.t);
+    x.handle_time = x.cmd_time = x.base_time = x.ft_healthy_time = x.vision_time = q.t - 0.115;
+    x.lateness = bad;
+    EXPECT_EQ(q.sup.step(x, kDt).rule, SafetyRule::FtStale) << bad;
   }
-  // the lateness excuses only itself: a sample older than timeout + lateness is stale on the late tick too
-  s.lateness = 0.11;
-  s.handle_time = r.t - 0.25;
-  EXPECT_EQ(r.sup.step(s, kDt).rule, SafetyRule::FtStale);
-  // and an input from after now (a clock that went back) stays stale whatever the lateness
-  s.handle_time = r.t + 0.05;
-  EXPECT_EQ(r.sup.step(s, kDt).rule, SafetyRule::FtStale);
+  // an input from after now (a clock that went back) stays stale whatever the lateness
+  {
+    Rig q;
+    q.drive(3.0);
+    SafetyInputs x = healthy(q.t);
+    x.handle_time = q.t + 0.05;
+    x.lateness = 0.01;
+    EXPECT_EQ(q.sup.step(x, kDt).rule, SafetyRule::FtStale);
+  }
+  // a 130 ms stall: the excusal stops at 20 ms, so the sample is stale, and the stall itself disarms
+  s = healthy(r.t);
+  s.lateness = 0.13;
+  const SafetyOutput out = r.sup.step(s, kDt);
+  EXPECT_FALSE(out.armed);
+  EXPECT_EQ(out.rule, SafetyRule::Disarmed);
+  EXPECT_NE(out.latched.find("stall"), std::string::npos) << out.latched;
+  EXPECT_LT(out.linear, 0.5);  // braking, through the fault deceleration
+  r.t += kDt;
+  EXPECT_EQ(r.sup.step(healthy(r.t), kDt).rule, SafetyRule::Disarmed);  // stays disarmed after it
+  SafetySupervisor wide(0.2);  // another control period: its own max stall
+  EXPECT_DOUBLE_EQ(wide.maxStall(), 0.2);
+  EXPECT_DOUBLE_EQ(SafetySupervisor(std::nan("")).maxStall(), 0.02);
+}
+
+// Nothing moves until a person arms the walker: unarmed, a healthy command with a hand on the handle gives zero,
+// and safety/state says why.
+TEST(Safety, StartsDisarmedAndCommandsZeroUntilArmed) {
+  SafetySupervisor sup;
+  ASSERT_TRUE(sup.configure(SafetyParams(), nullptr));
+  EXPECT_FALSE(sup.armed());
+  SafetyOutput out;
+  for (double t = 0; t < 3.0; t += kDt) out = sup.step(healthy(t), kDt);
+  EXPECT_EQ(out.rule, SafetyRule::Disarmed);
+  EXPECT_EQ(out.linear, 0.0);
+  EXPECT_EQ(out.angular, 0.0);
+  EXPECT_FALSE(out.armed);
+  EXPECT_EQ(out.latched, "");
+  EXPECT_NE(out.reason.find("safety/arm"), std::string::npos) << out.reason;
+}
+
+// Each arming condition, broken alone, refuses the arming and is named in the answer; all together arm.
+TEST(Safety, ArmingNamesEachConditionThatFails) {
+  struct Case { const char* name; std::function<void(SafetyInputs&, ArmRequest&)> spoil; };
+  const Case cases[] = {
+      {"estop", [](SafetyInputs& s, ArmRequest&) { s.estop = true; }},
+      {"ft_healthy", [](SafetyInputs& s, ArmRequest&) { s.ft_healthy = false; }},
+      {"ft_fresh", [](SafetyInputs& s, ArmRequest&) { s.handle_time = s.now - 1.0; }},
+      {"tared", [](SafetyInputs& s, ArmRequest&) { s.tared = false; }},
+      {"handle_released", [](SafetyInputs& s, ArmRequest&) { s.contact = Contact::Held; }},
+      {"handle_released", [](SafetyInputs& s, ArmRequest&) { s.contact = Contact::Doubtful; }},
+      {"base_ready", [](SafetyInputs& s, ArmRequest&) { s.base_healthy = false; }},
+      {"base_link", [](SafetyInputs&, ArmRequest& r) { r.base_link_ok = false; r.base_link = "unix:ranger, expected socketcan:can0"; }},
+      {"working_side", [](SafetyInputs&, ArmRequest& r) { r.side_ok = false; r.side = "left, profile right"; }},
+      {"commanding", [](SafetyInputs& s, ArmRequest&) { s.cmd_time = -1; }},
+      {"one_commander", [](SafetyInputs& s, ArmRequest&) { s.commanders = 2; }},
+      {"no_overload", [](SafetyInputs& s, ArmRequest&) { s.vertical_load = 400.0; }},
+  };
+  for (const Case& c : cases) {
+    SafetySupervisor sup;
+    ASSERT_TRUE(sup.configure(SafetyParams(), nullptr));
+    SafetyInputs s = healthy(1.0);
+    s.contact = Contact::Released;
+    s.push_force = 0.0;
+    ArmRequest r = fine();
+    c.spoil(s, r);
+    std::string answer;
+    EXPECT_FALSE(sup.arm(s, r, &answer)) << c.name;
+    EXPECT_FALSE(sup.armed());
+    EXPECT_EQ(answer.rfind("not armed: ", 0), 0u) << answer;
+    EXPECT_NE(answer.find(std::string(c.name) + ": "), std::string::npos) << c.name << " not named in: " << answer;
+    if (std::string(c.name) == "base_link") {
+      EXPECT_NE(answer.find("expected socketcan:can0"), std::string::npos);
+    }
+  }
+  SafetySupervisor unconfigured;
+  std::string answer;
+  EXPECT_FALSE(armAt(unconfigured, 1.0, &answer));
+  EXPECT_NE(answer.find("configured: "), std::string::npos) << answer;
+  // and every condition is listed, with a detail, for preflight
+  SafetySupervisor sup;
+  ASSERT_TRUE(sup.configure(SafetyParams(), nullptr));
+  SafetyInputs s = healthy(1.0);
+  s.contact = Contact::Released;
+  const std::vector<ArmCondition> all = sup.armingConditions(s, fine());
+  EXPECT_EQ(all.size(), 12u);
+  for (const ArmCondition& c : all) {
+    EXPECT_TRUE(c.ok) << c.name << ": " << c.detail;
+    EXPECT_FALSE(c.detail.empty()) << c.name;
+  }
+  EXPECT_TRUE(sup.arm(s, fine(), &answer)) << answer;
+  EXPECT_EQ(answer, "armed");
+}
+
+// The latching table: a latching fault, once cleared, leaves the walker disarmed (zero) until it is armed again,
+// and names itself; the hand's rules and vision resume without it.
+TEST(Safety, LatchingFaultsStayStoppedUntilReArmed) {
+  const std::pair<SafetyRule, std::function<void(SafetyInputs&)>> latching[] = {
+      {SafetyRule::EStop, [](SafetyInputs& s) { s.estop = true; }},
+      {SafetyRule::BaseFault, [](SafetyInputs& s) { s.base_healthy = false; }},
+      {SafetyRule::FtStale, [](SafetyInputs& s) { s.handle_time = s.now - 0.5; }},
+      {SafetyRule::FtUnhealthy, [](SafetyInputs& s) { s.ft_healthy = false; }},
+      {SafetyRule::Overload, [](SafetyInputs& s) { s.push_force = 90.0; }},
+      {SafetyRule::BadCommand, [](SafetyInputs& s) { s.cmd_linear = std::nan(""); }},
+      {SafetyRule::BadCommand, [](SafetyInputs& s) { s.commanders = 2; }},
+  };
+  for (const auto& f : latching) {
+    Rig r;
+    r.drive(3.0);
+    const SafetyOutput during = r.drive(0.5, f.second);
+    EXPECT_EQ(during.rule, f.first) << safetyRuleName(f.first);
+    EXPECT_FALSE(during.armed);
+    EXPECT_TRUE(latches(f.first));
+    // cleared, with the hand still pushing and the controller still commanding: nothing moves for 3 s
+    SafetyOutput after = r.drive(3.0);
+    EXPECT_EQ(after.rule, SafetyRule::Disarmed) << safetyRuleName(f.first);
+    EXPECT_EQ(after.linear, 0.0) << safetyRuleName(f.first);
+    EXPECT_EQ(after.angular, 0.0) << safetyRuleName(f.first);
+    EXPECT_EQ(after.latched.rfind(safetyRuleName(f.first), 0), 0u) << after.latched;
+    EXPECT_NE(after.reason.find("re-arm"), std::string::npos) << after.reason;
+    // re-armed (hands off), then the hand grips: from rest
+    ASSERT_TRUE(armAt(r.sup, r.t));
+    const SafetyOutput resumed = r.sup.step(healthy(r.t + kDt), kDt);
+    EXPECT_EQ(resumed.rule, SafetyRule::Ok) << safetyRuleName(f.first);
+    EXPECT_LE(resumed.linear, 0.8 * kDt + 1e-9);
+    EXPECT_EQ(resumed.latched, "");
+  }
+  for (SafetyRule r : {SafetyRule::NoHand, SafetyRule::ContactDoubtful, SafetyRule::VisionDegraded, SafetyRule::Ok,
+                       SafetyRule::Disarmed})
+    EXPECT_FALSE(latches(r)) << safetyRuleName(r);
+  // the hand letting go and gripping again resumes without re-arming
+  Rig r;
+  r.drive(3.0);
+  r.drive(1.0, [](SafetyInputs& s) { s.contact = Contact::Released; s.push_force = 0.0; });
+  const SafetyOutput back = r.drive(3.0);
+  EXPECT_EQ(back.rule, SafetyRule::Ok);
+  EXPECT_TRUE(back.armed);
+  EXPECT_NEAR(back.linear, 0.5, 1e-9);
+}
+
+// A fall onto the handle or a shove: the push, the load or the load's rise past its limit brakes to zero through
+// the fault deceleration and latches.
+TEST(Safety, OverloadBrakesThroughTheFaultDecelerationAndLatches) {
+  const std::function<void(SafetyInputs&)> overloads[] = {
+      [](SafetyInputs& s) { s.push_force = 61.0; },
+      [](SafetyInputs& s) { s.vertical_load = 260.0; },
+      [](SafetyInputs& s) { s.load_rate = 1500.0; },
+  };
+  for (const auto& o : overloads) {
+    Rig r;
+    r.drive(3.0, [](SafetyInputs& s) { s.cmd_linear = 0.6; s.cmd_angular = 60 * kDeg; });
+    SafetyInputs s = healthy(r.t, 0.6, 60);
+    o(s);
+    const SafetyOutput first = r.sup.step(s, kDt);
+    EXPECT_EQ(first.rule, SafetyRule::Overload) << first.reason;
+    EXPECT_NEAR(first.linear, 0.6 - SafetyParams().fault_linear_decel * kDt, 1e-9);  // braking, not accelerating
+    SafetyRule rule;
+    EXPECT_LE(r.timeToZero(o, &rule), 0.6 / SafetyParams().fault_linear_decel + kDt);
+    EXPECT_FALSE(r.sup.armed());
+    EXPECT_NE(r.sup.step(healthy(r.t + kDt), kDt).latched.find("overload"), std::string::npos);
+  }
+  // the ordinary walking push and lean do not come near
+  Rig r;
+  const SafetyOutput walking = r.drive(5.0, [](SafetyInputs& s) {
+    s.push_force = 30.0;
+    s.vertical_load = 40.0;
+    s.load_rate = 60.0;
+  });
+  EXPECT_EQ(walking.rule, SafetyRule::Ok);
+  EXPECT_TRUE(walking.armed);
+}
+
+// The load's rise: a step counts whole within the window, a steady lean or a slow one does not, and bad samples
+// or time going back start over.
+TEST(LoadRise, AStepShowsAtOnceAndASlowLeanDoesNot) {
+  LoadRise rise(0.05);
+  double rate = 0.0;
+  for (int i = 0; i <= 100; ++i) rate = rise.update(20.0 + 60.0 * i / 100.0, i * 0.01);  // 60 N over 1 s
+  EXPECT_NEAR(rate, 60.0, 1.0);
+  rate = rise.update(300.0, 1.01);  // a fall: +220 N at once
+  EXPECT_NEAR(rate, (300.0 - 77.4) / 0.05, 20.0);
+  EXPECT_GT(rate, SafetyParams().max_load_rate);
+  EXPECT_EQ(rise.update(std::nan(""), 1.02), 0.0);
+  rise.update(300.0, 1.03);
+  EXPECT_EQ(rise.update(100.0, 0.5), 0.0);  // time went back: no rise measured across it
+  EXPECT_EQ(rise.update(90.0, 0.51), 0.0);  // a falling load is no rise
+}
+
+// A restart of the F/T stream voids the tare, and with it the arming.
+TEST(Safety, ATareLostWithTheStreamDisarms) {
+  Rig r;
+  r.drive(2.0);
+  const SafetyOutput out = r.drive(0.1, [](SafetyInputs& s) { s.tared = false; });
+  EXPECT_EQ(out.rule, SafetyRule::Disarmed);
+  EXPECT_NE(out.latched.find("tare lost"), std::string::npos) << out.latched;
+  std::string answer;
+  SafetyInputs s = healthy(r.t);
+  s.contact = Contact::Released;
+  s.tared = false;
+  EXPECT_FALSE(r.sup.arm(s, fine(), &answer));
+  EXPECT_NE(answer.find("tared: "), std::string::npos);
+}
+
+// safety/disarm: at once, through the fault deceleration, and not a latched fault.
+TEST(Safety, DisarmOnRequestStops) {
+  Rig r;
+  r.drive(3.0);
+  r.sup.disarm("operator (safety/disarm)");
+  const SafetyOutput out = r.sup.step(healthy(r.t), kDt);
+  EXPECT_EQ(out.rule, SafetyRule::Disarmed);
+  EXPECT_NEAR(out.linear, 0.5 - SafetyParams().fault_linear_decel * kDt, 1e-9);
+  EXPECT_EQ(out.latched, "");
+  EXPECT_NE(out.reason.find("operator"), std::string::npos) << out.reason;
 }

@@ -10,7 +10,9 @@
 #include "fuzzy_walker/core/safety/supervisor.h"
 #include "fuzzy_walker/core/step_scheduler.h"
 
+using fuzzy_walker::core::ArmRequest;
 using fuzzy_walker::core::Contact;
+using fuzzy_walker::core::SafetyOutput;
 using fuzzy_walker::core::SafetyInputs;
 using fuzzy_walker::core::SafetyParams;
 using fuzzy_walker::core::SafetyRule;
@@ -155,19 +157,29 @@ TEST(StallClock, CountsOnlyTheGapsBeyondTheExpectedOne) {
 }
 
 // The supervisor's use of it (safety_supervisor.cpp): a step's lateness is the stall since the handle sample
-// arrived. A stall of the stage is not the sensor's fault; a sensor that stops while the stage runs is.
-TEST(StallClock, SupervisorForgivesItsOwnStallNotASilentSensor) {
+// arrived. A stall of the stage up to one control period is not the sensor's fault, a longer one is a fault of its
+// own (it disarms); a sensor that stops while the stage runs is stale one timeout after its last sample.
+TEST(StallClock, SupervisorForgivesAShortStallNotALongOneNorASilentSensor) {
+  const double period = 1.0 / 50.0;
   SafetyParams p;
-  SafetySupervisor sup;
-  std::string why;
-  ASSERT_TRUE(sup.configure(p, &why)) << why;
-  StallClock c(2.0 / 50.0);
+  auto rig = [&](SafetySupervisor* sup, StallClock* c, SafetyInputs* in) {
+    std::string why;
+    ASSERT_TRUE(sup->configure(p, &why)) << why;
+    in->require_base = false;
+    in->ft_healthy = in->vision_valid = in->tared = true;
+    in->push_force = 0.0;
+    in->contact = Contact::Released;
+    in->now = in->cmd_time = in->handle_time = in->ft_healthy_time = in->vision_time = 0.0;
+    ASSERT_TRUE(sup->arm(*in, ArmRequest{true, "", true, ""}, &why)) << why;
+    in->contact = Contact::Held;
+    in->push_force = 20.0;
+    in->cmd_linear = 0.3;
+    c->onCallback(0.0);
+  };
+  SafetySupervisor sup(period);
+  StallClock c(2.0 * period);
   SafetyInputs in;
-  in.require_base = false;
-  in.ft_healthy = in.vision_valid = true;
-  in.contact = Contact::Held;
-  in.push_force = 20.0;
-  in.cmd_linear = 0.3;
+  rig(&sup, &c, &in);
   double mark = 0.0;
   auto sample = [&](double t) {
     mark = c.onCallback(t);
@@ -177,7 +189,7 @@ TEST(StallClock, SupervisorForgivesItsOwnStallNotASilentSensor) {
     in.now = in.cmd_time = t;
     c.onCallback(t);
     in.lateness = c.since(mark);
-    return sup.step(in, 0.02).rule;
+    return sup.step(in, period).rule;
   };
   for (int k = 0; k <= 100; ++k) {
     sample(0.01 * k);
@@ -185,13 +197,35 @@ TEST(StallClock, SupervisorForgivesItsOwnStallNotASilentSensor) {
       EXPECT_EQ(command(0.01 * k), SafetyRule::Ok) << k;
     }
   }
-  // the process stalls 200 ms; the first callback to run is the controller's command, not the queued samples
-  EXPECT_EQ(command(1.2), SafetyRule::Ok);
-  sample(1.2);
+  // the sensor is quiet for 50 ms while the stage runs, then the process stalls 58 ms (18 ms beyond the expected
+  // gap, less than a period): the 108 ms old sample is fresh on the stage's own time, and the walker stays armed
+  for (double t = 1.02; t <= 1.05 + 1e-9; t += 0.01) EXPECT_EQ(command(t), SafetyRule::Ok);
+  EXPECT_EQ(command(1.108), SafetyRule::Ok);
+  EXPECT_TRUE(sup.armed());
+  sample(1.108);
   // the sensor then falls silent while the stage runs: stale one timeout (0.1 s) after its last sample
   SafetyRule r = SafetyRule::Ok;
-  double t = 1.2;
+  double t = 1.108;
   while (r == SafetyRule::Ok && t < 2.0) r = command(t += 0.02);
   EXPECT_EQ(r, SafetyRule::FtStale);
-  EXPECT_NEAR(t - 1.2, p.ft_timeout, 0.021);
+  EXPECT_NEAR(t - 1.108, p.ft_timeout, 0.021);
+
+  // a 200 ms stall of the process: the first callback to run is the controller's command; it disarms
+  SafetySupervisor again(period);
+  StallClock c2(2.0 * period);
+  SafetyInputs in2;
+  rig(&again, &c2, &in2);
+  double mark2 = 0.0;
+  for (int k = 0; k <= 100; ++k) {
+    mark2 = c2.onCallback(0.01 * k);
+    in2.handle_time = in2.ft_healthy_time = in2.vision_time = in2.now = in2.cmd_time = 0.01 * k;
+    in2.lateness = c2.since(mark2);
+    EXPECT_EQ(again.step(in2, period).rule, SafetyRule::Ok);
+  }
+  in2.now = in2.cmd_time = 1.2;
+  c2.onCallback(1.2);
+  in2.lateness = c2.since(mark2);
+  const SafetyOutput out = again.step(in2, period);
+  EXPECT_FALSE(out.armed);
+  EXPECT_NE(out.latched.find("stall"), std::string::npos) << out.latched;
 }

@@ -2,6 +2,7 @@
 // A CAN link behind an interface, so the driver runs on SocketCAN (walker, vcan), on an in-process wire
 // (simulator, tests) or on a wire between processes (simulator in a process of its own) unchanged. ROS-free.
 #include <atomic>
+#include <cstdint>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -17,6 +18,11 @@ namespace io {
 
 enum class CanRead { Frame, Timeout, BusError, Closed };
 
+/// The error class bit of a bus-off (linux/can/error.h CAN_ERR_BUSOFF) in receive()'s *detail. A bus-off
+/// controller recovers only by the interface's restart (`ip link set can0 type can restart-ms 100`, doc/can.md):
+/// reopening the socket does not clear it.
+constexpr uint32_t kCanErrorBusOff = 0x40;
+
 /// Threading contract: one thread owns the link. It alone calls open(), close() and receive() (a driver's
 /// receive thread, or the owner after joining it). send() may come from any thread at any time: it never opens or
 /// closes the link, and never writes into a descriptor that is being closed.
@@ -26,8 +32,8 @@ class CanBus {
   virtual bool open(std::string* error) = 0;
   virtual void close() = 0;
   virtual bool isOpen() const = 0;
-  /// False if the frame could not be sent (link down, buffer full). A send that finds the link gone marks it,
-  /// so that the owner's next receive() reports Closed and the owner reopens it.
+  /// False if the frame could not be sent (link down, buffer full); it never blocks. A send that finds the link
+  /// gone marks it, so that the owner's next receive() reports Closed and the owner reopens it.
   virtual bool send(const io::CanFrame& frame) = 0;
   /// Waits up to timeout_ms for one frame. BusError: an error frame arrived (bus-off, controller problems);
   /// *detail gets the kernel's error class bits. Closed: the link is gone and must be reopened.

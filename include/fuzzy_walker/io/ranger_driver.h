@@ -1,6 +1,8 @@
 #pragma once
 // The Ranger Mini V3 base link, ROS-free: a 50 Hz send step with its own command watchdog, CAN-mode
 // re-enable, motion-mode handling, and feedback decoding with health. Times are seconds on any monotonic clock.
+// CAN command mode is asked for (0x421) at power-up and after a reboot (the base in standby), never after its
+// remote has taken over: then only enableCanMode(), an operator's act, asks again.
 #include <mutex>
 #include <string>
 
@@ -31,6 +33,8 @@ struct RangerStatus {
   unsigned long zero_frames_timeout{0}, rejected_commands{0}, reenables_sent{0}, fell_out_of_can_mode{0};
   unsigned long held_spot_turns{0}, limited_turns{0};
   unsigned long immediate_stops{0};  // 0x111 sent at once, between ticks, because a turn or the motion ended
+  bool remote_took_over{false};      // the remote (or another controller) took the base: no 0x421 until enableCanMode()
+  bool bus_off{false};               // the last error frame reported bus-off
   core::RangerFeedback feedback;
 };
 
@@ -47,7 +51,15 @@ class RangerDriver {
   void tick(double now);
   /// One received frame.
   void onFrame(const io::CanFrame& frame, double now);
-  void onBusError(double now);
+  /// An error frame with the kernel's class bits `detail` (io::kCanErrorBusOff and others).
+  void onBusError(double now, uint32_t detail = 0);
+  /// After the remote has handed control back (an operator's act): ask for CAN command mode again. False, saying
+  /// why, while the remote still has the base.
+  bool enableCanMode(std::string* why);
+  /// Zero frames, and unhealthy with `reason`, until unblock(): for a command topic with a publisher that is not
+  /// the expected commander (an intruder). Reversible, unlike inhibit().
+  void block(const std::string& reason);
+  void unblock();
   /// Refuses motion for good (until the driver is rebuilt): from now on every 0x111 is a zero frame and the
   /// status is unhealthy with `reason`. For a real base that finds a synthetic input source on its ROS graph.
   void inhibit(const std::string& reason);
@@ -67,8 +79,9 @@ class RangerDriver {
   bool cmd_valid_{false};
   double last_system_{-1e9}, last_reenable_{-1e9}, last_mode_cmd_{-1e9}, last_bus_error_{-1e9};
   bool mode_known_{false}, was_can_mode_{false};
+  bool remote_latched_{false};  // the remote took over: no 0x421 until enableCanMode()
   bool last_sent_moving_{false}, last_sent_turning_{false};  // what the last 0x111 commanded
-  std::string inhibited_;
+  std::string inhibited_, blocked_;
   double hold_until_{-1e9};
   RangerStatus st_;
 };

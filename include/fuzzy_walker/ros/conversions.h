@@ -63,6 +63,9 @@ core::SafetyParams safetyParams(const Config& c) {
   p.angular_accel = c.angular_accel_dps * kDeg;
   p.fault_linear_decel = c.fault_linear_decel;
   p.fault_angular_decel = c.fault_angular_decel_dps * kDeg;
+  p.max_push = c.max_push;
+  p.max_load = c.max_load;
+  p.max_load_rate = c.max_load_rate;
   return p;
 }
 

@@ -39,10 +39,15 @@ class HandleStage {
   /// The sample stamp [s] at or after which the next ft/handle message is due (core::OutputGate::nextDue); NaN at
   /// handle_rate 0 and before the first sample.
   double nextDue();
+  /// The F/T stream (re)started (a new RDT stream, a power-cycled sensor): the host tare is void until ft/tare is
+  /// called again, and ft/handle says so (tared false), which disarms the walker. The stage also finds a restart
+  /// by itself: a gap between samples longer than ~stream_gap.
+  void streamRestarted(const std::string& why);
 
  private:
   static int axisIndex(const std::string& a);
   void reconfigure(HandleConfig& c);
+  bool readCeiling(ros::NodeHandle& pnh, std::string* why);
   bool haveGeometry(const std::string& sensor_frame);
   bool tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
 
@@ -55,6 +60,11 @@ class HandleStage {
   core::HandleGeometry geometry_;
   core::HandleModel model_;
   bool have_geometry_{false};
+  core::TareLimits tare_limits_;
+  bool tared_{false};        // a host tare holds for this stream
+  double stream_gap_{0.5};   // [s, guard clock] a gap between samples this long is a new stream
+  double last_arrival_{-1.0};
+  core::ContactParams ceiling_;
   boost::recursive_mutex mutex_;
   core::ReconfigureGuard<HandleConfig> guard_{HandleConfig::__getDefault__()};
   std::shared_ptr<dynamic_reconfigure::Server<HandleConfig>> server_;

@@ -20,6 +20,7 @@ std::string validate(const ContactParams& p) {
   std::ostringstream w;
   auto finite = [](double x) { return std::isfinite(x); };
   if (!finite(p.load_weight) || p.load_weight < 0.0 || p.load_weight > 1.0) w << "load_weight must be in [0, 1]";
+  else if (!finite(p.max_lean) || !(p.max_lean > 0.0) || p.max_lean > 500.0) w << "max_lean must be in (0, 500] N";
   else if (!finite(p.hold_effort) || !finite(p.doubt_effort) || !(p.doubt_effort > 0.0) || !(p.doubt_effort < p.hold_effort))
     w << "need 0 < doubt_effort < hold_effort (got " << p.doubt_effort << ", " << p.hold_effort << " N)";
   else if (!finite(p.drop_rate) || !(p.drop_rate > 0.0)) w << "drop_rate must be > 0 N/s";
@@ -27,6 +28,28 @@ std::string validate(const ContactParams& p) {
   else if (!finite(p.release_time) || p.release_time < 0.0 || p.release_time > 2.0) w << "release_time must be in [0, 2] s";
   else if (!finite(p.hold_time) || p.hold_time < 0.0 || p.hold_time > 2.0) w << "hold_time must be in [0, 2] s";
   return w.str();
+}
+
+std::string checkCeiling(const ContactParams& p, const ContactParams& c) {
+  struct Bound { const char* name; double ContactParams::*field; bool upper; };
+  static const Bound bounds[] = {
+      {"contact_load_weight", &ContactParams::load_weight, true},   {"contact_max_lean", &ContactParams::max_lean, true},
+      {"contact_drop_rate", &ContactParams::drop_rate, true},       {"contact_rate_window", &ContactParams::rate_window, true},
+      {"contact_release_time", &ContactParams::release_time, true}, {"contact_hold_effort", &ContactParams::hold_effort, false},
+      {"contact_doubt_effort", &ContactParams::doubt_effort, false}, {"contact_hold_time", &ContactParams::hold_time, false},
+  };
+  constexpr double kSlack = 1e-9;
+  for (const Bound& b : bounds) {
+    const double v = p.*b.field, lim = c.*b.field;
+    const bool past = !std::isfinite(v) || (b.upper ? v > lim + kSlack * std::max(1.0, std::fabs(lim))
+                                                    : v < lim - kSlack * std::max(1.0, std::fabs(lim)));
+    if (past) {
+      std::ostringstream w;
+      w << b.name << " = " << v << " is " << (b.upper ? "above" : "below") << " its launch ceiling " << lim;
+      return w.str();
+    }
+  }
+  return std::string();
 }
 
 ContactDetector::ContactDetector() { reset(); }
@@ -69,7 +92,7 @@ Contact ContactDetector::update(double push, double load, double t) {
   }
   last_t_ = t;
   have_t_ = true;
-  effort_ = push + p_.load_weight * std::max(0.0, load);
+  effort_ = push + p_.load_weight * std::min(std::max(0.0, load), p_.max_lean);
   // how fast the effort falls: by how much it fell from its highest within the last rate_window. A fall of more
   // than drop_rate * rate_window within that window is falling faster than drop_rate. Measured as a fall, not
   // as a slope between two samples, so records whose stamps lie close together (a burst after a stall) cannot
