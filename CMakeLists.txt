@@ -119,6 +119,7 @@ add_library(${PROJECT_NAME}_nodelets
   src/nodelets/conversions.cpp
   src/ros/handle_stage.cpp
   src/ros/callback_thread.cpp
+  src/ros/base_interlock.cpp
   src/nodelets/ft_input.cpp
   src/nodelets/keypoint_input.cpp
   src/nodelets/abduction_estimator.cpp
@@ -168,7 +169,11 @@ fw_warnings(fis_tool)
 add_executable(decision_demo src/tools/decision_demo.cpp)
 target_link_libraries(decision_demo ${PROJECT_NAME}_core)
 fw_warnings(decision_demo)
-list(APPEND FW_TARGETS ${PROJECT_NAME}_sim sim_ft_sensor fis_tool decision_demo)
+# commissioning: the base's own command timeout, measured with the wheels lifted (scripts/base_timeout_check)
+add_executable(base_timeout_probe src/tools/base_timeout_probe.cpp)
+target_link_libraries(base_timeout_probe ${PROJECT_NAME}_io)
+fw_warnings(base_timeout_probe)
+list(APPEND FW_TARGETS ${PROJECT_NAME}_sim sim_ft_sensor fis_tool decision_demo base_timeout_probe)
 
 # ---------------------------------------------------------------- benchmarks (not installed)
 if(benchmark_FOUND AND FUZZYLITE_LIB AND FUZZYLITE_INCLUDE)
@@ -183,6 +188,7 @@ endif()
 
 # ---------------------------------------------------------------- install
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_sim fis_tool decision_demo sim_ft_sensor
+  base_timeout_probe
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -190,6 +196,7 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(FILES nodelet_plugins.xml zed_plugins.xml sim_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY launch cfg config rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS scripts/synthetic_inputs scripts/trial scripts/calibrate scripts/preflight scripts/session
+  scripts/arm scripts/base_timeout_check
   scripts/sim_participant scripts/pose_detector
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # the manager's launch-prefix for realtime_priority:=N, found by walker.launch as $(find fuzzy_walker)/scripts/

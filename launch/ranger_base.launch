@@ -12,9 +12,11 @@
   <arg name="phase_lock" default="true" doc="true (default): the 50 Hz tick follows the commands' phase, each 0x111 a few ms after its command; false: a free-running tick (0-20 ms after it)"/>
   <arg name="send_delay" default="0.002" doc="[s] 0 to send_delay_max: how long after the latest recent command's arrival (relative to the commands' grid) a frame goes out"/>
   <arg name="send_delay_max" default="0.009" doc="[s] send_delay to half a period: the adaptive delay's ceiling after a command's expected arrival (lower it when raising the rate)"/>
+  <arg name="commander" default="" doc="the node whose commands on cmd_topic it executes (the safety supervisor's: its manager's name, or /safety_supervisor standalone); empty: the manager it is loaded into. Any other publisher stops it (intruder)"/>
   <arg name="control_thread" default="fw_control" doc="the thread its commands come in on (~control_thread): nodelets in one manager with the same name share it, so a command goes on without a thread wake-up; empty: on its send thread"/>
   <node pkg="nodelet" type="nodelet" name="ranger_base" args="load fuzzy_walker/RangerBase $(arg manager)" output="screen">
     <param name="control_thread" value="$(arg control_thread)"/>
+    <param name="commander" value="$(arg commander)"/>
     <remap from="base/cmd" to="$(arg cmd_topic)"/>
     <param name="interface" value="$(arg interface)"/>
     <param name="can_device" value="$(arg can_device)"/>

@@ -4,10 +4,12 @@
   <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
   <arg name="require_base" default="true" doc="false only where no base publishes base/healthy (bench tests)"/>
   <arg name="ceiling" default="" doc="YAML of Safety.cfg keys: how far reconfigure may loosen each limit (empty: the launch values are the ceiling)"/>
+  <arg name="base_link" default="" doc="the base link arming expects on base/interface (socketcan:can0, inproc:ranger, unix:ranger); empty: not checked"/>
   <arg name="control_thread" default="fw_control" doc="the thread its control callbacks run on (~control_thread): nodelets in one manager with the same name share it, so a command goes on without a thread wake-up; empty: a thread of its own"/>
   <node pkg="nodelet" type="nodelet" name="safety_supervisor" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/SafetySupervisor' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="control_thread" value="$(arg control_thread)"/>
     <param name="require_base" value="$(arg require_base)"/>
+    <param name="base_link" value="$(arg base_link)"/>
     <rosparam if="$(eval ceiling != '')" command="load" file="$(arg ceiling)" ns="ceiling"/>
   </node>
 </launch>

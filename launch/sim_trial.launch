@@ -6,14 +6,14 @@
        - base: SimRangerBase answers the real CAN frames of the RangerBase nodelet on the in-process wire;
        - camera: the trial runner publishes noisy, late, sometimes missing BODY_18 skeletons on
          body/skeleton_raw (camera:=external), like the ZED adapter does.
-       Everything runs on the simulated clock (use_sim_time), which the runner advances faster than real time. -->
+       Everything runs on the simulated clock (walker.launch sim_clock:=true, /use_sim_time), which the runner
+       advances faster than real time. -->
   <arg name="rviz" default="false"/>
   <arg name="controller" default="admittance" doc="steering law at start; the runner switches it per experiment"/>
   <arg name="ft_rate" default="1000" doc="[Hz, wall clock] unused while the sensor samples the runner's wrenches (sampling wrench)"/>
   <arg name="rdt_port" default="49152"/>
   <arg name="http_port" default="18080"/>
   <arg name="speed" default="4" doc="simulated seconds per wall second (the runner's --speed)"/>
-  <param name="/use_sim_time" value="true"/>
   <!-- Under a clock `speed` times faster than the wall, any hiccup of the loaded machine lasts that much
        longer in simulated time, so the freshness limits the supervisor and the controllers judge on that clock
        (F/T and base health, the F/T driver's silence) are scaled by `speed`, to keep their wall-clock meaning. Every other parameter
@@ -22,6 +22,8 @@
   <param name="safety_supervisor/base_timeout" value="$(eval min(1.0, 0.3 * float(speed)))"/>
   <param name="fuzzy_controller/handle_timeout" value="$(eval 0.1 * float(speed))"/>
   <param name="admittance_controller/handle_timeout" value="$(eval 0.1 * float(speed))"/>
+  <!-- the supervisor's longest excused stall, one control period of the wall clock; a longer one disarms -->
+  <param name="safety_supervisor/max_stall" value="$(eval min(0.5, 0.02 * float(speed)))"/>
   <!-- the F/T driver's silence, judged on the simulated clock too, so a stall of the runner (the clock stands
        still with it) is no silence, and a late record of the loaded machine counts in wall-clock terms -->
   <param name="ft_driver/timeout" value="$(eval 0.1 * float(speed))"/>
@@ -41,6 +43,7 @@
     <arg name="base_interface" value="inproc"/>
     <arg name="controller" value="$(arg controller)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="sim_clock" value="true"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
 </launch>

@@ -54,8 +54,13 @@
   <arg name="base_frame" default="base_link"/>
   <arg name="safety_ceiling" default="" doc="YAML of Safety.cfg keys: how far live reconfiguration may loosen each limit (config/safety/ceiling_example.yaml); empty: the limits at launch are the ceiling"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-98) of the nodelet manager (the F/T receive thread one above); 0: normal scheduling"/>
-  <arg name="manager_launch_prefix" default="" doc="launch-prefix of the nodelet manager (gdb, valgrind; the clock-step test's libfaketime)"/>
+  <arg name="manager_launch_prefix" default="" doc="launch-prefix of the nodelet manager (gdb, valgrind; the clock-step test's clock shift)"/>
+  <arg name="sim_clock" default="false" doc="only sim_trial.launch sets it: the graph on a simulated clock (/use_sim_time). ranger_base on SocketCAN and ft_driver on a real address refuse to start under it"/>
   <arg name="realtime_prefix" value="$(find fuzzy_walker)/scripts/realtime_exec $(arg realtime_priority)"/>
+
+  <!-- The real walker runs on real clocks: a simulation or `rosbag play clock:=true` on the same master may have
+       left /use_sim_time true, and a watchdog on a clock that can stop is none. -->
+  <param name="/use_sim_time" value="$(arg sim_clock)"/>
 
   <!-- the walker file (for tools such as preflight) and the participant's profile: its side is the one every
        nodelet reads (profile/side) -->
@@ -68,7 +73,9 @@
   <param name="robot_description" command="xacro '$(find fuzzy_walker)/urdf/walker.urdf.xacro' walker:=$(arg walker)"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="walker_state_publisher"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
+  <!-- required: a manager that dies takes the launch down with it (its last frames stop; the base's own command
+       timeout, measured by base_timeout_check, stops the wheels) instead of leaving a graph that looks alive -->
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true"
         launch-prefix="$(eval (realtime_prefix + ' ' if int(realtime_priority) > 0 else '') + manager_launch_prefix)">
     <param name="num_worker_threads" value="2"/>
   </node>
@@ -166,6 +173,7 @@
     <arg name="control_thread" value="$(arg control_thread)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="ceiling" value="$(arg safety_ceiling)"/>
+    <arg name="base_link" value="$(eval ('socketcan:' + can_device) if base_interface == 'socketcan' else (('unix:' + unix_wire) if base_interface == 'unix' else 'inproc:ranger'))"/>
   </include>
   <include file="$(find fuzzy_walker)/launch/ranger_base.launch">
     <arg name="manager" value="$(arg manager)"/>
@@ -174,6 +182,7 @@
     <arg name="can_device" value="$(arg can_device)"/>
     <arg name="unix_wire" value="$(arg unix_wire)"/>
     <arg name="realtime_priority" value="$(arg realtime_priority)"/>
+    <arg name="commander" value="$(eval '/safety_supervisor' if standalone else '/' + manager)"/>
   </include>
 
   <!-- what the lab watches: rviz markers, and one diagnostics tree (Sensors / Camera / Base / Control / Safety) -->

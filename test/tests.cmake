@@ -102,6 +102,14 @@ foreach(f ${FW_LAUNCH_FILES})
   endif()
 endforeach()
 
+# clock_step.test's fixture: CLOCK_REALTIME shifted at the instant the test writes the offset (clock_shift.c),
+# preloaded into the manager by clock_shift_exec, which finds it beside the package's test programs
+add_library(fw_clock_shift MODULE test/integration/clock_shift.c)
+target_link_libraries(fw_clock_shift ${CMAKE_DL_LIBS})
+set_target_properties(fw_clock_shift PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+target_compile_options(fw_clock_shift PRIVATE -Wall -Wextra -Werror)
+add_dependencies(tests fw_clock_shift)
+
 # zero-copy hand-over: the probe nodelet lives in the test binary (no test plugin is exported)
 add_rostest_gtest(zero_copy_test test/integration/zero_copy.test test/integration/zero_copy_test.cpp)
 add_dependencies(zero_copy_test ${${PROJECT_NAME}_EXPORTED_TARGETS} ${PROJECT_NAME}_nodelets)

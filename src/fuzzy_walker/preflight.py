@@ -5,8 +5,9 @@ measured value, the expected one and, on a FAIL, what to do about it.
 
 Items: the F/T driver (record rate, status word, losses), the tare with no hand on the handle, the skeletons
 (rate, the working side's shoulder, elbow and hip), the base (CAN command mode, vehicle state, error code,
-battery), every frame of the walker's robot model in tf, and the safety state.
-Exit status: 0 all PASS, 1 any FAIL, 2 bad usage or no ROS master.
+battery, and its own command timeout as base_timeout_check measured it into the walker file), every frame of the
+walker's robot model in tf, the safety state, and each condition the safety supervisor arms on (safety/arm).
+Preflight never arms the walker. Exit status: 0 all PASS, 1 any FAIL, 2 bad usage or no ROS master.
 """
 import argparse
 import math
@@ -14,16 +15,20 @@ import sys
 import threading
 import time
 
-PASS, FAIL, INFO = "PASS", "FAIL", "INFO"
+PASS, FAIL, INFO, WARN = "PASS", "FAIL", "INFO", "WARN"
 JOINTS = {"right": (2, 3, 8), "left": (5, 6, 11)}  # BODY_18 shoulder, elbow, hip
 
 
 class Check:
+    """ok: True PASS, False FAIL, None INFO, WARN a warning that does not stop the walker (printed with advice)."""
+
     def __init__(self, item, ok, measured, expected, advice=""):
         self.item, self.ok, self.measured, self.expected, self.advice = item, ok, measured, expected, advice
 
     def line(self):
-        verdict = PASS if self.ok is True else (INFO if self.ok is None else FAIL)
+        verdict = {True: PASS, False: FAIL, None: INFO}.get(self.ok, WARN)
+        if self.ok == WARN and self.advice:
+            return "%s  %-14s %s (expected %s)\n      -> %s" % (verdict, self.item, self.measured, self.expected, self.advice)
         text = "%s  %-14s %s (expected %s)" % (verdict, self.item, self.measured, self.expected)
         if self.ok is False and self.advice:
             text += "\n      -> " + self.advice
@@ -169,11 +174,45 @@ def check_frames(rospy, tf_buffer, base_frame, timeout):
                   "every link of robot_description", "is robot_state_publisher (walker_state_publisher) running?")]
 
 
+def check_base_timeout(rospy):
+    """The base's own command timeout, as base_timeout_check measured it into the walker file (base/...)."""
+    t = rospy.get_param("walker/base/command_timeout", None)
+    stop = rospy.get_param("walker/base/time_to_stop", None)
+    when = rospy.get_param("walker/base/measured", "?")
+    if t is None:
+        return [Check("base timeout", WARN, "never measured", "the base's own command timeout, measured",
+                      "what stops the wheels if this computer freezes is the base's own timeout, which AgileX does "
+                      "not document: with the wheels lifted, rosrun fuzzy_walker base_timeout_check --wheels-lifted "
+                      "--walker <your walker file>")]
+    return [Check("base timeout", None, "%.3f s, stopped %.3f s after the last frame (measured %s)" % (
+        float(t), float(stop if stop is not None else float("nan")), when), "a measured value")]
+
+
+def check_arming(rospy):
+    """Each condition safety/arm needs, as the supervisor judges it now (safety/check_arming; it never arms)."""
+    from std_srvs.srv import Trigger
+    try:
+        rospy.wait_for_service("safety/check_arming", 3.0)
+        r = rospy.ServiceProxy("safety/check_arming", Trigger)()
+    except (rospy.ROSException, rospy.ServiceException) as e:
+        return [Check("arm", False, "no safety/check_arming (%s)" % e, "the supervisor's arming conditions",
+                      "is safety_supervisor running?")]
+    out = []
+    for line in r.message.splitlines():
+        verdict, _, rest = line.partition(" ")
+        name, _, detail = rest.partition(": ")
+        out.append(Check("arm: " + name, verdict == "PASS", detail, "holds", detail))
+    return out
+
+
 def check_safety(rec, camera):
     s = rec.safety
     if s is None:
         return [Check("safety", False, "no safety/state", "the supervisor's state", "is safety_supervisor running?")]
-    fine = {"ok", "no_hand"} | ({"vision_degraded"} if camera == "none" else set())
+    if s.rule == "disarmed" and s.latched:
+        return [Check("safety", False, "disarmed by %s" % s.latched, "not latched",
+                      "find and mend the cause, then tare and arm again (rosrun fuzzy_walker arm --tare)")]
+    fine = {"ok", "no_hand", "disarmed"} | ({"vision_degraded"} if camera == "none" else set())
     advice = {"estop": "release the e-stop once the walker is safe: rosservice call /safety/release_estop",
               "base_fault": "see the base lines above", "ft_stale": "see the F/T lines above",
               "ft_unhealthy": "see the F/T lines above", "vision_degraded": "see the skeleton lines above",
@@ -217,8 +256,10 @@ def main(argv=None):
     if camera != "none":
         checks += check_camera(rec, a.duration + 1.2, 15.0, 0.9)
     checks += check_base(rec, a.min_battery)
+    checks += check_base_timeout(rospy)
     checks += check_frames(rospy, tf_buffer, "base_link", 2.0)
     checks += check_safety(rec, camera)
+    checks += check_arming(rospy)
     for c in checks:
         print(c.line())
     failed = [c.item for c in checks if c.ok is False]

@@ -6,14 +6,21 @@ without hardware. The skeleton stands behind the walker with the profile's worki
 abducted by the scenario's angle (the profile's centre for that intent) and the profile's torque centre for
 that intent on the handle.
 
+The synthetic participant behaves as a person at the walker would: hands off the handle until the walker is
+armed (safety/state armed), then, after ~grip_delay, the push and lean on the handle; it keeps holding after that
+(a stop or a disarm does not make it let go). The demo is armed by a person, as the walker is: `rosrun
+fuzzy_walker arm --tare`.
+
 It is a synthetic source: it announces itself on sim/synthetic_source and stops if a real base is on the
 master (fuzzy_walker.synthetic_guard).
 """
+import time
+
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PointStamped, WrenchStamped
 from std_msgs.msg import Bool, String
-from fuzzy_walker.msg import Keypoint3D, Skeleton
+from fuzzy_walker.msg import Keypoint3D, SafetyState, Skeleton
 import tf2_geometry_msgs  # noqa: F401  (registers PointStamped with tf2)
 
 from fuzzy_walker.sim.skeleton import body18
@@ -43,6 +50,7 @@ def main():
     lean = rospy.get_param("~lean_force", 15.0)  # [N] downward on the handle: a user leans on a walker
     ft_rate = rospy.get_param("~ft_rate", 100.0)
     skeleton_rate = rospy.get_param("~skeleton_rate", 30.0)
+    grip_delay = rospy.get_param("~grip_delay", 0.5)  # [s] after the walker is armed, the hand takes the handle
     if scenario not in SCENARIOS or side not in ("right", "left"):
         rospy.logfatal("synthetic_inputs: scenario must be one of %s and profile/side right or left (got %s, %s)",
                        ", ".join(SCENARIOS), scenario, side)
@@ -53,10 +61,31 @@ def main():
     for s, (a_term, t_term) in intent_terms(side).items():
         angle[s] = rospy.get_param("~angle_%s_center" % a_term)
         torque[s] = rospy.get_param("~torque_%s_center" % t_term)
-    # Faults for the safety tests, on synthetic/fault: none, no_hand (the hand lets go: zero wrench), ft_silent (no wrench),
-    # ft_unhealthy (the stand-in driver reports unhealthy), camera_lost (no skeleton)
-    fault = {"now": "none"}
-    rospy.Subscriber("synthetic/fault", String, lambda m: fault.update(now=m.data))
+    # Faults for the safety tests, on synthetic/fault: none, no_hand (the hand lets go: zero wrench), hold (the hand
+    # on the handle now, armed or not), fall (the user falls onto the handle: the load rises to fall_load within
+    # 0.15 s and the push to fall_push), ft_silent (no wrench), ft_unhealthy (the stand-in driver reports
+    # unhealthy), camera_lost (no skeleton)
+    fault = {"now": "none", "since": time.monotonic()}
+    fall_load = rospy.get_param("~fall_load", 600.0)  # [N]
+    fall_push = rospy.get_param("~fall_push", 40.0)  # [N]
+
+    def set_fault(m):
+        fault.update(now=m.data, since=time.monotonic())
+    rospy.Subscriber("synthetic/fault", String, set_fault)
+    # hands off until the walker is armed, then the grip after grip_delay (monotonic: the demo's own wall time)
+    armed_at = {"t": None}
+
+    def safety(m):
+        if m.armed and armed_at["t"] is None:
+            armed_at["t"] = time.monotonic()
+    rospy.Subscriber("safety/state", SafetyState, safety, queue_size=5)
+
+    def hand_on():
+        if fault["now"] == "no_hand":
+            return False
+        if fault["now"] in ("hold", "fall"):
+            return True
+        return armed_at["t"] is not None and time.monotonic() - armed_at["t"] >= grip_delay
     healthy_pub = rospy.Publisher("ft/healthy", Bool, queue_size=2, latch=True)
     wrench_pub = rospy.Publisher("ft/raw", WrenchStamped, queue_size=10)
     skel_pub = rospy.Publisher("body/skeleton_raw", Skeleton, queue_size=5)
@@ -79,10 +108,14 @@ def main():
         w = WrenchStamped()
         w.header.stamp = rospy.Time.now()
         w.header.frame_id = ft_frame
-        if scenario != "idle" and fault["now"] != "no_hand":  # no_hand: the hand is off, nothing on the sensor
+        if scenario != "idle" and hand_on():  # off: nothing on the sensor
             w.wrench.force.x = push
             w.wrench.force.z = -lean
             w.wrench.torque.z = torque[scenario]
+            if fault["now"] == "fall":  # falling onto the bar: the load and the push rise within 0.15 s
+                k = min(1.0, (time.monotonic() - fault["since"]) / 0.15)
+                w.wrench.force.x = push + k * (fall_push - push)
+                w.wrench.force.z = -(lean + k * (fall_load - lean))
         publish(wrench_pub, w)
 
     def publish_skeleton(_):

@@ -1,7 +1,8 @@
-// CAN base output for the AgileX Ranger Mini V3: streams 0x111 at a fixed rate from the latest command (zero
-// when it is stale), keeps the base in CAN mode, and turns feedback into odometry, battery, diagnostics and a
-// healthy signal. The link is SocketCAN (can0 on the walker), an in-process wire (simulator, tests) or a wire to
-// a simulated base in another process (benchmark).
+// CAN base output for the AgileX Ranger Mini V3: streams 0x111 at a fixed rate from the latest command of its
+// commander (zero when it is stale), asks for CAN mode at power-up and after a reboot (not after a remote
+// take-over: base/enable_can_mode), and turns feedback into odometry, battery, diagnostics and a healthy signal.
+// The link is SocketCAN (can0 on the walker), an in-process wire (simulator, tests) or a wire to a simulated base
+// in another process (benchmark). The base contract it keeps: doc/base.md.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/TwistStamped.h>
@@ -11,6 +12,7 @@
 #include <sensor_msgs/BatteryState.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/String.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <atomic>
@@ -29,6 +31,7 @@
 #include "fuzzy_walker/io/realtime.h"
 #include "fuzzy_walker/core/base/send_phase.h"
 #include "fuzzy_walker/core/step_scheduler.h"
+#include "fuzzy_walker/ros/base_interlock.h"
 #include "fuzzy_walker/ros/callback_thread.h"
 #include "fuzzy_walker/ros/guard_clock.h"
 
@@ -84,8 +87,15 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     if (!ok) {
       NODELET_FATAL("ranger_base: bad parameters (interface socketcan|inproc|unix, spot_turn hold|spin, spin_bytes "
                     "angular|lateral, enable_dlc 1|8, 0 < cmd_timeout <= 0.5 s, rate 20-200 Hz, 0 <= send_delay <= "
-                    "send_delay_max < half a period); not starting, "
-                    "so the base's own 500 ms timeout stops it");
+                    "send_delay_max < half a period); not starting: no 0x111 is sent, and the base stops on its "
+                    "own command timeout (measure it: base_timeout_check)");
+      return;
+    }
+    // The real base runs on real clocks: under a simulated clock (a bag played with --clock, a shared roscore
+    // after a simulation) the odometry and the diagnostics would follow a clock that can stand still.
+    if (transport == "socketcan" && ros::Time::isSimTime()) {
+      NODELET_FATAL("ranger_base: /use_sim_time is true, but %s is a real base: refusing to start (walker.launch sets "
+                    "/use_sim_time false; on a shared master, set it false and restart)", device.c_str());
       return;
     }
     cfg_.spot_turn = spot == "spin" ? core::SpotTurnPolicy::Spin : core::SpotTurnPolicy::Hold;
@@ -113,17 +123,15 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
     updater_->setHardwareID("ranger_mini_v3@" + link_name_);
     updater_->add("base", this, &RangerBaseNodelet::diagnose);
-    // Who is driving what: a latched base/interface tells synthetic input sources (the demo, the simulator)
-    // that a real base is on this master, so they stop; and a real base stops for good when one of them
-    // announces itself on sim/synthetic_source. Either side refuses, whichever starts first.
-    interface_pub_ = nh.advertise<std_msgs::String>("base/interface", 1, true);
-    std_msgs::String::Ptr which(new std_msgs::String);
-    which->data = link_name_;
-    interface_pub_.publish(std_msgs::String::ConstPtr(which));
-    if (transport == "socketcan") {
-      synthetic_sub_ = nh.subscribe("sim/synthetic_source", 10, &RangerBaseNodelet::syntheticCb, this);
-      driver_->holdUntil(now() + kStartHold);  // time for a latched announcement to reach us before any motion
-    }
+    // Who may drive it (ros/base_interlock.h): base/interface names the link, a real base refuses synthetic
+    // sources, and only ~commander's commands are executed.
+    BaseInterlock::Hooks hooks;
+    hooks.inhibit = [this](const std::string& why) { driver_->inhibit(why); };
+    hooks.block = [this](const std::string& why) { driver_->block(why); };
+    hooks.unblock = [this] { driver_->unblock(); };
+    hooks.hold = [this](double seconds) { driver_->holdUntil(now() + seconds); };
+    interlock_.init(nh, pnh, link_name_, transport == "socketcan", hooks);
+    enable_srv_ = nh.advertiseService("base/enable_can_mode", &RangerBaseNodelet::enableCanMode, this);
     // The send tick runs on a thread of the driver's own (callback_thread.h): the 0x111 stream waits behind no
     // other nodelet's callback, and its command timeout stops the base even if the control thread hangs. The
     // commands come in on the control thread (~control_thread), shared in one manager with the controllers and
@@ -152,7 +160,13 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   // a wall-clock step never makes a stale command fresh; CAN timing is physical, even under a simulated clock.
   static double now() { return steadySeconds(); }
 
-  void cmdCb(const geometry_msgs::TwistStamped::ConstPtr& msg) {
+  void cmdCb(const ros::MessageEvent<const geometry_msgs::TwistStamped>& e) {
+    const geometry_msgs::TwistStamped::ConstPtr& msg = e.getConstMessage();
+    if (!interlock_.accept(e.getPublisherName(), now())) {
+      NODELET_ERROR_THROTTLE(1.0, "ranger_base: a command from %s, not from %s: ignored, the base stops",
+                             e.getPublisherName().c_str(), interlock_.commander().c_str());
+      return;
+    }
     const double v = msg->twist.linear.x, w = msg->twist.angular.z;
     if (!std::isfinite(v) || !std::isfinite(w) || !std::isfinite(msg->twist.linear.y))
       NODELET_WARN_THROTTLE(1.0, "ranger_base: non-finite command rejected; sending zero");
@@ -164,11 +178,14 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     cmd_new_ = true;
   }
 
-  void syntheticCb(const std_msgs::String::ConstPtr& m) {
-    const std::string why = "refusing to drive the real base: synthetic input source '" + m->data +
-                            "' is on this ROS master (stop it, then restart ranger_base)";
-    driver_->inhibit(why);
-    NODELET_ERROR_THROTTLE(5.0, "ranger_base: %s", why.c_str());
+  // An operator's act after the remote handed control back: ask for CAN command mode again. The walker stays
+  // disarmed until armed again (the base's fault latched in the supervisor).
+  bool enableCanMode(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::string why;
+    res.success = driver_->enableCanMode(&why);
+    res.message = res.success ? "CAN command mode asked for; arm the walker again once the base is ready" : why;
+    NODELET_INFO("ranger_base: enable_can_mode: %s", res.message.c_str());
+    return true;
   }
 
   // One CommandTiming per frame: how old the command's newest sensor sample is as the frame goes out.
@@ -184,7 +201,8 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     timing_pub_.publish(CommandTiming::ConstPtr(m));
   }
 
-  // Opens the link, reads frames, and reopens after bus-off or interface down without restarting the manager.
+  // Opens the link, reads frames, and reopens it after the interface went down, without restarting the manager. A
+  // bus-off is reported (error frames), not cleared: the interface's own restart-ms does that (doc/can.md).
   void receiveLoop() {
     if (realtime_priority_ > 0) {
       std::string why;
@@ -209,7 +227,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
           driver_->onFrame(f, now());
           break;
         case io::CanRead::BusError:
-          driver_->onBusError(now());
+          driver_->onBusError(now(), detail);
           NODELET_WARN_THROTTLE(1.0, "ranger_base: CAN error frame (class 0x%x)", detail);
           break;
         case io::CanRead::Closed:
@@ -263,6 +281,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   }
 
   void slowTick() {
+    interlock_.check(cmd_sub_, now());  // the master's answer on this queue, never on the send thread
     const io::RangerStatus s = driver_->status(now());
     if (s.feedback_fresh) {
       sensor_msgs::BatteryState::Ptr b(new sensor_msgs::BatteryState);
@@ -322,12 +341,14 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     d.add("can_mode_reenables_sent", s.reenables_sent);
     d.add("fell_out_of_can_mode", s.fell_out_of_can_mode);
     d.add("held_spot_turns", s.held_spot_turns);
+    d.add("commander", interlock_.commander());
+    d.add("intruder", interlock_.intruders().empty() ? std::string("none") : interlock_.intruders());
+    d.add("remote_took_over", s.remote_took_over);
     std::lock_guard<std::mutex> lock(timing_mutex_);
     d.add("phase_locked", phase_.locked());
     d.addf("send_delay_ms", "%.2f", 1e3 * phase_.delay());
   }
 
-  static constexpr double kStartHold = 1.0;  // [s]
   // first, so they are let go last: the subscription and the timer on them go before them
   std::shared_ptr<CallbackThread> send_, commands_;
   io::RangerDriverConfig cfg_;
@@ -349,8 +370,9 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   ros::Time cmd_stamp_;
   double cmd_arrival_{0};
   bool cmd_new_{false}, publish_timing_{false};
-  ros::Subscriber cmd_sub_, synthetic_sub_;
-  ros::Publisher interface_pub_;
+  ros::Subscriber cmd_sub_;
+  BaseInterlock interlock_;
+  ros::ServiceServer enable_srv_;
   GuardTimer timer_, slow_timer_;
   double last_tick_{0.0};
   tf2_ros::TransformBroadcaster tf_;

@@ -1,13 +1,15 @@
-// Safety supervisor: owns the final command between the controllers and the base. Stops on a stale or
-// unhealthy F/T input, no hand on the handle or a doubtful contact, a base fault, a bad command (including a
-// second commander on cmd/vel) or the e-stop; drives straight and slow when vision is lost; limits speed,
-// acceleration and jerk, within a ceiling fixed at launch.
+// Safety supervisor: owns the final command between the controllers and the base. Starts disarmed and passes
+// motion only once a person arms it (safety/arm) with every arming condition holding; a latching fault (e-stop,
+// base fault, stale or unhealthy F/T input, overload, a bad command or a second commander, a stall) disarms it
+// until armed again. Stops without disarming for no hand on the handle or a doubtful contact; drives straight and
+// slow when vision is lost; limits speed, acceleration and jerk, within a ceiling fixed at launch.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/TwistStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
+#include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 
 #include <algorithm>
@@ -49,10 +51,19 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     pnh.param("require_base", in_.require_base, true);
     pnh.param<std::string>("base_frame", base_frame_, "base_link");
     pnh.param("allow_multiple_commanders", allow_multiple_commanders_, false);
+    pnh.param<std::string>("base_link", expected_link_, "");
     if (!(rate_ >= 20.0 && rate_ <= 500.0)) {
       NODELET_FATAL("safety_supervisor: rate must be 20-500 Hz; not starting, so nothing reaches cmd/safe");
       return;
     }
+    // the longest stall of this stage its freshness checks excuse: one control period; a longer one disarms
+    double max_stall = 1.0 / rate_;
+    pnh.param("max_stall", max_stall, max_stall);
+    if (!std::isfinite(max_stall) || max_stall < 0.5 / rate_ || max_stall > 0.5) {
+      NODELET_FATAL("safety_supervisor: max_stall must be half a period to 0.5 s; not starting");
+      return;
+    }
+    supervisor_ = core::SafetySupervisor(max_stall);
     if (!readCeiling(pnh)) return;
     scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::EverySample));
     // the watchdog timer runs every period, so a gap of two is this process not running (core::StallClock)
@@ -88,11 +99,20 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
       boost::recursive_mutex::scoped_lock lock(config_mutex_);
       in_.vision_valid = m->valid;
       in_.vision_time = now();
+      abduction_side_ = m->side;
       stall_->onCallback(in_.vision_time);
     }, ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+    // the link the base is on (latched): arming checks it against the launch's ~base_link
+    subs_.push_back(nh.subscribe<std_msgs::String>("base/interface", 1, [this](const std_msgs::String::ConstPtr& m) {
+      boost::recursive_mutex::scoped_lock lock(config_mutex_);
+      base_link_ = m->data;
+    }));
     subs_.push_back(nh.subscribe("safety/estop", 5, &SafetySupervisorNodelet::estopCb, this, ros::TransportHints().tcpNoDelay()));
     engage_srv_ = nh.advertiseService("safety/engage_estop", &SafetySupervisorNodelet::engage, this);
     release_srv_ = nh.advertiseService("safety/release_estop", &SafetySupervisorNodelet::release, this);
+    arm_srv_ = nh.advertiseService("safety/arm", &SafetySupervisorNodelet::arm, this);
+    disarm_srv_ = nh.advertiseService("safety/disarm", &SafetySupervisorNodelet::disarm, this);
+    check_srv_ = nh.advertiseService("safety/check_arming", &SafetySupervisorNodelet::checkArming, this);
     timer_.start(*control_, control_nh, 1.0 / rate_, [this](double lateness) { tick(lateness); });
     // the Safety entry of the walker's diagnostics
     updater_.reset(new diagnostic_updater::Updater(nh, pnh, getName()));
@@ -109,9 +129,13 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     else if (last_rule_ == core::SafetyRule::ContactDoubtful) d.summary(DiagnosticStatus::OK, "hand contact doubtful: stopping");
     else if (last_rule_ == core::SafetyRule::NoHand) d.summary(DiagnosticStatus::OK, "no hand on the handle: standing still");
     else if (last_rule_ == core::SafetyRule::VisionDegraded) d.summary(DiagnosticStatus::WARN, rule + ": " + last_reason_);
+    else if (last_rule_ == core::SafetyRule::Disarmed && last_latched_.empty())
+      d.summary(DiagnosticStatus::WARN, rule + ": " + last_reason_);
     else d.summary(DiagnosticStatus::ERROR, rule + ": " + last_reason_);
     d.add("rule", rule);
     d.add("reason", last_reason_);
+    d.add("armed", supervisor_.armed());
+    d.add("latched", last_latched_);
     d.add("estop", in_.estop);
     d.add("commanders", in_.commanders);
   }
@@ -191,6 +215,11 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   void handleCb(const HandleInput::ConstPtr& m) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     in_.push_force = m->push_force;
+    in_.vertical_load = m->vertical_load;
+    // the load's rise on the samples' own stamps (the sensor's clock): delivery jitter is no rise
+    in_.load_rate = load_rise_.update(m->vertical_load, m->header.stamp.isZero() ? now() : m->header.stamp.toSec());
+    in_.tared = m->tared;
+    handle_side_ = m->side;
     in_.handle_time = now();
     handle_stall_mark_ = stall_->onCallback(in_.handle_time);
     const core::Contact c = contactOf(*m);
@@ -211,7 +240,56 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   bool release(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     setEstop(false, "release service");
     res.success = true;
-    res.message = "e-stop released; motion resumes from rest";
+    res.message = "e-stop released; the walker stays still until armed again (safety/arm)";
+    return true;
+  }
+
+  // What arming needs beyond the inputs, found now: the base's link against the launch's, and the working side
+  // in force (the handle stage's, the abduction estimator's) against the profile's.
+  core::ArmRequest armRequest() {
+    core::ArmRequest r;
+    r.base_link_ok = expected_link_.empty() || base_link_ == expected_link_;
+    r.base_link = (base_link_.empty() ? std::string("no base/interface") : base_link_) +
+                  (expected_link_.empty() ? " (no ~base_link to check it against)" : " (expected " + expected_link_ + ")");
+    std::string profile;
+    getNodeHandle().getParam("profile/side", profile);
+    const bool vision_seen = in_.vision_time >= 0 && !abduction_side_.empty();
+    r.side_ok = !profile.empty() && handle_side_ == profile && (!vision_seen || abduction_side_ == profile);
+    r.side = "profile " + (profile.empty() ? std::string("(none)") : profile) + ", handle stage " +
+             (handle_side_.empty() ? std::string("(none)") : handle_side_) + ", abduction " +
+             (vision_seen ? abduction_side_ : std::string("(none yet)"));
+    return r;
+  }
+  bool arm(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    in_.now = now();
+    in_.lateness = 0.0;
+    res.success = supervisor_.arm(in_, armRequest(), &res.message);
+    if (res.success) NODELET_WARN("safety_supervisor: ARMED by the arm service");
+    else NODELET_WARN("safety_supervisor: arming refused: %s", res.message.c_str());
+    step(ros::Time::now());  // the state says so now
+    return true;
+  }
+  bool disarm(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    const bool was = supervisor_.armed();
+    supervisor_.disarm("the disarm service");
+    if (was) NODELET_WARN("safety_supervisor: disarmed by the disarm service");
+    step(ros::Time::now());  // act now, not at the next period
+    res.success = true;
+    res.message = was ? "disarmed" : "was not armed";
+    return true;
+  }
+  // Every arming condition, one per line ("PASS|FAIL <name>: <detail>"), without arming: for preflight.
+  bool checkArming(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    boost::recursive_mutex::scoped_lock lock(config_mutex_);
+    in_.now = now();
+    res.success = true;
+    res.message.clear();
+    for (const core::ArmCondition& c : supervisor_.armingConditions(in_, armRequest())) {
+      res.success = res.success && c.ok;
+      res.message += std::string(c.ok ? "PASS " : "FAIL ") + c.name + ": " + c.detail + "\n";
+    }
     return true;
   }
   void setEstop(bool on, const char* by) {
@@ -254,11 +332,16 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
       if (out.rule == core::SafetyRule::Ok) NODELET_INFO("safety_supervisor: all clear");
       else NODELET_WARN("safety_supervisor: %s: %s", core::safetyRuleName(out.rule), out.reason.c_str());
     }
-    if (out.rule != last_rule_ || ++state_ticks_ % 5 == 0) {
+    if (!out.latched.empty() && out.latched != last_latched_)
+      NODELET_ERROR("safety_supervisor: DISARMED by %s; re-arm with safety/arm", out.latched.c_str());
+    const bool changed = out.rule != last_rule_ || out.armed != last_armed_ || out.latched != last_latched_;
+    if (changed || ++state_ticks_ % 5 == 0) {
       SafetyState::Ptr s(new SafetyState);
       s->header = cmd->header;
       s->rule = core::safetyRuleName(out.rule);
       s->reason = out.reason;
+      s->armed = out.armed;
+      s->latched = out.latched;
       s->estop = in_.estop;
       s->degraded = out.degraded;
       s->linear_x = out.linear;
@@ -267,10 +350,16 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     }
     last_rule_ = out.rule;
     last_reason_ = out.reason;
+    last_armed_ = out.armed;
+    last_latched_ = out.latched;
   }
 
   std::shared_ptr<CallbackThread> control_;  // first, so it is let go last: the subscriptions and the timer on it go before it
   core::SafetySupervisor supervisor_;
+  core::LoadRise load_rise_;
+  std::string expected_link_, base_link_, handle_side_, abduction_side_;
+  bool last_armed_{false};
+  std::string last_latched_;
   core::SafetyParams ceiling_;
   core::SafetyInputs in_;
   bool allow_multiple_commanders_{false};
@@ -289,7 +378,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   std::shared_ptr<dynamic_reconfigure::Server<SafetyConfig>> server_;
   ros::Publisher cmd_pub_, state_pub_;
   std::vector<ros::Subscriber> subs_;
-  ros::ServiceServer engage_srv_, release_srv_;
+  ros::ServiceServer engage_srv_, release_srv_, arm_srv_, disarm_srv_, check_srv_;
   GuardTimer timer_;
   std::string last_reason_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -14,7 +14,7 @@ from fuzzy_walker.msg import ControllerState
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
-from walker_test_util import Collector, settle
+from walker_test_util import arm_walker, Collector, settle
 
 POSTURE = 27.17  # [deg] the synthetic straight posture: user 5's calibrated Middle centre
 SHIFT = 1.5      # [deg] the posture above the retuned terms
@@ -29,6 +29,7 @@ class Adaptation(unittest.TestCase):
     def test_live_adaptation(self):
         state = Collector("controller/state", ControllerState)
         viz = Collector("viz/markers", MarkerArray)
+        arm_walker(self)
         self.assertIsNotNone(state.wait_for(lambda m: m.linear_x > 0.3, 30.0), "the demo never walked")
         client = dynamic_reconfigure.client.Client("fuzzy_controller", timeout=10)
         self.assertFalse(client.get_configuration()["adapt_middle"], "the adaptation must be off by default")

@@ -11,7 +11,7 @@ import rostest
 import yaml
 from geometry_msgs.msg import TwistStamped
 
-from walker_test_util import Collector
+from walker_test_util import arm_walker, Collector
 
 
 class Ceiling(unittest.TestCase):
@@ -19,6 +19,7 @@ class Ceiling(unittest.TestCase):
         import rospkg
         ceiling = yaml.safe_load(open(rospkg.RosPack().get_path("fuzzy_walker") + "/config/safety/ceiling_example.yaml"))
         safe = Collector("cmd/safe", TwistStamped)
+        arm_walker(self)
         self.assertIsNotNone(safe.wait_for(lambda m: m.twist.linear.x > 0.45, 40.0), "never drove")
         client = dynamic_reconfigure.client.Client("safety_supervisor", timeout=30)
         launch = client.get_configuration(timeout=10)

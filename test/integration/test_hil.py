@@ -15,7 +15,8 @@ from fuzzy_walker.msg import CanFrame
 from geometry_msgs.msg import WrenchStamped
 from std_msgs.msg import Bool, Float64, String
 
-from walker_test_util import Collector, wait_for_subscriber
+from fuzzy_walker.arm import call
+from walker_test_util import arm_walker, Collector, wait_for_subscriber
 
 
 def s16(hi, lo):
@@ -75,12 +76,18 @@ class Hil(unittest.TestCase):
         last = lambda: [(s.name, s.level, s.message) for s in (agg.since(0)[-1:] or [DiagnosticArray()])[0].status]  # noqa: E731
         self.assertIsNotNone(agg.wait_for(tree, 20.0), "no complete, all-OK diagnostics tree: %s" % last())
 
-        # standing, no hand on the handle: the walker is ready
+        # standing, no hand on the handle, tared: the walker is ready, and preflight lists every arming condition
+        rc, out = preflight()
+        self.assertEqual(rc, 1, "preflight passed before the host tare:\n" + out)
+        self.assertIn("FAIL  arm: tared", out)
+        self.assertTrue(call("ft/tare", 5.0)[0])
         rc, out = preflight()
         self.assertEqual(rc, 0, "preflight failed on the complete graph:\n" + out)
         self.assertNotIn("FAIL", out)
-        for item in ("F/T rate", "tare", "skeletons", "working arm", "base mode", "battery", "tf frames", "safety"):
+        for item in ("F/T rate", "tare", "skeletons", "working arm", "base mode", "battery", "tf frames", "safety",
+                     "arm: tared", "arm: handle_released", "arm: base_link", "arm: working_side"):
             self.assertIn("PASS  " + item, out)
+        arm_walker(self, tare=False)
 
         # a 16 N push with the right shoulder raised (the High centre) and the left-turn torque: Sharp Left
         abduction.publish(Float64(data=profile["angle_high_center"]))

@@ -9,7 +9,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import TwistStamped
 
-from walker_test_util import Collector, settle
+from walker_test_util import arm_walker, Collector, settle
 
 
 class Intent(unittest.TestCase):
@@ -18,6 +18,7 @@ class Intent(unittest.TestCase):
         hi = rospy.get_param("~max_dps")
         v_expected = rospy.get_param("~linear", 0.5)
         cmd = Collector("cmd/vel", TwistStamped)
+        arm_walker(self)  # the synthetic participant takes the handle once the walker is armed
         # wait until the graph drives: inputs flowing and the admittance law settled (time constant ~0.25 s)
         first = cmd.wait_for(lambda m: m.twist.linear.x > 0.1, 20.0)
         self.assertIsNotNone(first, "no forward command within 20 s")

@@ -15,7 +15,7 @@ from fuzzy_walker.msg import Abduction, CanFrame, Keypoint3D, Skeleton
 from geometry_msgs.msg import TwistStamped, WrenchStamped
 
 from fuzzy_walker.sim.skeleton import abduction_of, body18
-from walker_test_util import Collector, settle, wait_for_subscriber
+from walker_test_util import arm_walker, Collector, settle, wait_for_subscriber
 
 FRAME = "zed2i_left_camera_frame"
 
@@ -78,6 +78,7 @@ class LeftArm(unittest.TestCase):
         self.assertIsNotNone(a, "the left shoulder's abduction never came out: %s" % (abduction.since(0)[-1:],))
         self.assertEqual(a.side, "left")
         self.assertGreater(abs(abduction_of(body18(self.angle, side="left"), "right") - self.angle), 5.0)
+        arm_walker(self)  # nobody on the handle yet: tared and armed, as a lab does
 
         # a right-turn intent of a left arm: High (its right-turn angle) and the clockwise torque
         self.push(16.0, p["torque_negative_center"])

@@ -13,7 +13,7 @@ from fuzzy_walker.msg import CanFrame, SafetyState
 from geometry_msgs.msg import Pose2D, TwistStamped
 from std_msgs.msg import String
 
-from walker_test_util import Collector
+from walker_test_util import arm_walker, Collector
 
 
 def at(samples, t):
@@ -34,6 +34,7 @@ class LetGo(unittest.TestCase):
         state = Collector("safety/state", SafetyState)
         frames = Collector("sim/base_rx", CanFrame)
         fault = rospy.Publisher("synthetic/fault", String, queue_size=1, latch=True)
+        arm_walker(self)
         turning = lambda m: m.twist.linear.x > 0.45 and math.degrees(m.twist.angular.z) > 80.0  # noqa: E731
         self.assertIsNotNone(safe.wait_for(turning, 40.0), "never turned left at speed")
         rospy.sleep(2.0)  # a steady turn

@@ -11,7 +11,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import TwistStamped
 
-from walker_test_util import Collector, settle
+from walker_test_util import arm_walker, Collector, settle
 
 
 class Reconfigure(unittest.TestCase):
@@ -23,6 +23,7 @@ class Reconfigure(unittest.TestCase):
 
     def test_live_thresholds(self):
         cmd = Collector("cmd/vel", TwistStamped)
+        arm_walker(self)
         self.assertIsNotNone(cmd.wait_for(lambda m: m.twist.linear.x > 0.1, 20.0), "graph never drove")
         client = dynamic_reconfigure.client.Client("fuzzy_controller", timeout=10)
         # synthetic left intent: High angle and Positive torque -> Sharp Left

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """One safety rule per run (~fault): inject the fault into the running graph, assert that the base-bound
 command (cmd/safe) reaches zero, or the degraded value, within 100 ms of the fault being detectable, and that
-recovery happens only as documented (from zero, under the acceleration limit; the e-stop only on release)."""
+recovery happens only as documented: a latching fault, once cleared with the hand still pushing, moves the base
+0 m until a person re-arms the walker; then (and for the hand's rules at once) from zero, under the acceleration
+limit."""
 import math
 import sys
 import time
@@ -10,13 +12,14 @@ import unittest
 import rospy
 import rostest
 from fuzzy_walker.msg import SafetyState
-from geometry_msgs.msg import TwistStamped
+from geometry_msgs.msg import Pose2D, TwistStamped
 from std_msgs.msg import Bool, String
 from std_srvs.srv import Trigger
 
-from walker_test_util import Collector
+from walker_test_util import arm_walker, Collector
 
-# fault -> (how to inject, how to clear, detection time [s] before the 100 ms reaction budget starts, rule)
+# fault -> (how to inject, how to clear, detection time [s] before the 100 ms reaction budget starts, rule); every
+# rule but no_hand and vision_degraded latches (core/safety/supervisor.h)
 FAULTS = {
     "no_hand": ("synthetic", "no_hand", 0.01, "no_hand"),          # doubtful on the first sample without a hand
                                                                    # (100 Hz here), released 0.1 s later
@@ -28,6 +31,8 @@ FAULTS = {
     "estop": ("estop", None, 0.0, "estop"),
 }
 REACTION = 0.1 + 0.03  # the 100 ms budget plus one delivery hop and a period of jitter
+STILL = 0.005  # [m] the simulated base's travel that counts as none (its pose is integrated at 200 Hz)
+LATCH_WATCH = 2.0  # [s] how long a cleared latching fault is watched for motion before re-arming
 
 
 def arrivals(collector, t0, value):
@@ -56,7 +61,9 @@ class Safety(unittest.TestCase):
         state = Collector("safety/state", SafetyState)
         synthetic = rospy.Publisher("synthetic/fault", String, queue_size=1, latch=True)
         base = rospy.Publisher("sim/base_fault", String, queue_size=1, latch=True)
+        pose = Collector("sim/base_pose", Pose2D)
         estop = rospy.Publisher("safety/estop", Bool, queue_size=1, latch=True)
+        arm_walker(self)
         self.assertIsNotNone(safe.wait_for(lambda m: m.twist.linear.x > 0.45, 30.0), "never drove")
         if fault == "vision":
             self.assertIsNotNone(safe.wait_for(lambda m: abs(m.twist.angular.z) > 0.5, 5.0), "never turned")
@@ -93,6 +100,27 @@ class Safety(unittest.TestCase):
             synthetic.publish(String(data="none"))
         else:
             base.publish(String(data="none"))
+        latching = rule not in ("no_hand", "vision_degraded")
+        if latching:
+            # the fault is gone and the hand still pushes: the base moves 0 m until re-armed
+            t_clear = rospy.get_time()
+            rospy.sleep(LATCH_WATCH)
+            with pose.lock:
+                poses = [m for t, m in pose.items if t >= t_clear]
+            self.assertTrue(poses, "no sim/base_pose")
+            travel = math.hypot(poses[-1].x - poses[0].x, poses[-1].y - poses[0].y)
+            latched = state.wait_for(lambda m: True, 1.0)
+            print("%s cleared, hand still pushing: the base moved %.4f m in %.0f s; safety/state %s (%s)" % (
+                fault, travel, LATCH_WATCH, latched.rule, latched.latched))
+            self.assertLess(travel, STILL, "the walker moved after %s cleared, without being re-armed" % fault)
+            # after a remote take-over the base itself waits in standby for an operator (base/enable_can_mode)
+            self.assertEqual(latched.rule, "base_fault" if fault == "base_remote" else "disarmed")
+            self.assertTrue(latched.latched.startswith(rule), latched.latched)
+            with safe.lock:
+                self.assertTrue(all(m.twist.linear.x == 0.0 for t, m in safe.items if t >= t_clear + 0.2))
+            # a person re-arms: the hand off, a tare, the base's CAN mode after a remote, then the hand back
+            arm_walker(self, enable_base=fault == "base_remote", hands_off=synthetic)
+            synthetic.publish(String(data="none"))
         t1 = rospy.get_time()
         if fault == "vision":  # steering comes back, rate-limited (180 deg/s^2)
             self.assertIsNotNone(safe.wait_for(lambda m: abs(m.twist.angular.z) > 0.5, 10.0), "no steering after vision")

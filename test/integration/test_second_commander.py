@@ -10,8 +10,9 @@ import rospy
 import rostest
 from fuzzy_walker.msg import SafetyState
 from geometry_msgs.msg import TwistStamped
+from std_msgs.msg import String
 
-from walker_test_util import Collector
+from walker_test_util import arm_walker, Collector
 
 DRIVING = lambda m: m.twist.linear.x > 0.45  # noqa: E731
 STOPPED = lambda m: m.twist.linear.x == 0.0 and m.twist.angular.z == 0.0  # noqa: E731
@@ -21,6 +22,8 @@ class SecondCommander(unittest.TestCase):
     def test_stops_and_names_the_publishers(self):
         safe = Collector("cmd/safe", TwistStamped)
         state = Collector("safety/state", SafetyState)
+        fault = rospy.Publisher("synthetic/fault", String, queue_size=1, latch=True)
+        arm_walker(self)
         self.assertIsNotNone(safe.wait_for(DRIVING, 40.0), "never drove")
         t0 = time.monotonic()
         rogue = rospy.Publisher("cmd/vel", TwistStamped, queue_size=1)  # connected, silent
@@ -43,7 +46,18 @@ class SecondCommander(unittest.TestCase):
             moving = [m.twist.linear.x for t, m in safe.items if t >= t_send and not STOPPED(m)]
         self.assertEqual(moving, [], "a command reached cmd/safe while two commanders published")
         rogue.unregister()
-        self.assertIsNotNone(safe.wait_for(DRIVING, 15.0), "did not drive again with one commander left")
+        # a second commander latches: with one commander left the walker stays still until a person re-arms it
+        t_gone = rospy.get_time()
+        rospy.sleep(2.0)
+        with safe.lock:
+            moving = [m.twist.linear.x for t, m in safe.items if t >= t_gone and not STOPPED(m)]
+        self.assertEqual(moving, [], "the walker moved again without being re-armed")
+        held = state.wait_for(lambda m: True, 1.0)
+        self.assertEqual(held.rule, "disarmed")
+        self.assertTrue(held.latched.startswith("bad_command"), held.latched)
+        arm_walker(self, tare=False, hands_off=fault)
+        fault.publish(String(data="none"))
+        self.assertIsNotNone(safe.wait_for(DRIVING, 15.0), "did not drive again once re-armed")
 
 
 if __name__ == "__main__":

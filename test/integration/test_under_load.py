@@ -13,7 +13,7 @@ import rostest
 from fuzzy_walker.msg import ControllerState, SafetyState
 from geometry_msgs.msg import TwistStamped
 
-from walker_test_util import Collector
+from walker_test_util import arm_walker, Collector
 
 HOG = "while True: pass"
 
@@ -24,6 +24,7 @@ class UnderLoad(unittest.TestCase):
         safe = Collector("cmd/safe", TwistStamped)
         ctrl = Collector("controller/state", ControllerState)
         state = Collector("safety/state", SafetyState)
+        arm_walker(self)
         self.assertIsNotNone(safe.wait_for(lambda m: m.twist.linear.x > 0.45 and m.twist.angular.z > 0.3, 40.0),
                              "never turned left at speed")
         rospy.sleep(3.0)  # the admittance turn settles

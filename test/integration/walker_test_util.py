@@ -51,3 +51,19 @@ def wait_for_subscriber(pub, timeout=10.0):
     while pub.get_num_connections() == 0 and rospy.get_time() < deadline and not rospy.is_shutdown():
         rospy.sleep(0.02)
     return pub.get_num_connections() > 0
+
+
+def arm_walker(test, tare=True, enable_base=False, wait=30.0, hands_off=None):
+    """Arms the walker as a lab does (the arm tool's function, fuzzy_walker.arm: ft/tare with nobody touching the
+    handle, then safety/arm), retrying while the graph comes up; fails `test` with the supervisor's answer if it
+    will not arm. hands_off: the synthetic/fault publisher of a demo, to take the synthetic hand off first (it
+    grips again when the caller clears the fault)."""
+    from std_msgs.msg import String
+    from fuzzy_walker.arm import arm
+    if hands_off is not None:
+        wait_for_subscriber(hands_off)
+        hands_off.publish(String(data="no_hand"))
+        rospy.sleep(0.8)  # released 0.1 s after the doubt, and a tare's 50 samples (0.5 s at 100 Hz) of an empty handle
+    ok, msg = arm(tare=tare, enable_base=enable_base, wait=wait, say=lambda m: None)
+    test.assertTrue(ok, "the walker would not arm: %s" % msg)
+    return msg

@@ -232,7 +232,7 @@ SafetyOutput SafetySupervisor::step(const SafetyInputs& s, double dt) {
   // the faults in force, in priority order; the first is reported, every latching one disarms
   struct Fault { SafetyRule rule; std::string reason; };
   std::vector<Fault> faults;
-  if (s.estop) faults.push_back({SafetyRule::EStop, "e-stop engaged; release explicitly, then re-arm"});
+  if (s.estop) faults.push_back({SafetyRule::EStop, "e-stop engaged; release it explicitly (safety/release_estop)"});
   if (s.require_base && (!fresh(s.base_time, p_.base_timeout) || !s.base_healthy))
     faults.push_back({SafetyRule::BaseFault, fresh(s.base_time, p_.base_timeout) ? "base reports a fault (see base diagnostics)"
                                                                                 : "no base health report"});
