@@ -32,33 +32,29 @@ bool BaseInterlock::accept(const std::string& publisher, double now) {
     std::lock_guard<std::mutex> lock(mutex_);
     return !blocked_;
   }
-  std::set<std::string> names;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    names = intruders_;
+    messaged_[publisher] = now;
   }
-  names.insert(publisher);
-  setIntruders(names, now);
+  update(0, now);
   return false;
 }
 
 void BaseInterlock::check(const ros::Subscriber& sub, double now) {
   const uint32_t connected = sub.getNumPublishers();
-  std::set<std::string> names;
   bool ask_master = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     topic_ = sub.getTopic();
-    names = intruders_;
-    ask_master = now - last_master_ >= kMasterPeriod || now < last_master_ || (connected > 1 && intruders_.empty());
+    ask_master = now - last_master_ >= kMasterPeriod || now < last_master_ || (connected > 1 && listed_.empty());
     if (ask_master) last_master_ = now;
   }
   if (ask_master) {
     // the master's list of the topic's publishers: the names of what connects (a connection alone has none)
     XmlRpc::XmlRpcValue args, result, payload;
     args[0] = ros::this_node::getName();
-    std::set<std::string> listed;
     if (ros::master::execute("getSystemState", args, result, payload, false) && payload.size() > 0) {
+      std::set<std::string> listed;
       XmlRpc::XmlRpcValue& publishers = payload[0];
       for (int i = 0; i < publishers.size(); ++i) {
         if (static_cast<std::string>(publishers[i][0]) != sub.getTopic()) continue;
@@ -67,24 +63,37 @@ void BaseInterlock::check(const ros::Subscriber& sub, double now) {
           if (node != commander_) listed.insert(node);
         }
       }
-      names = listed;  // the master knows who is still there
+      std::lock_guard<std::mutex> lock(mutex_);
+      listed_ = listed;  // the master knows who is still there; a failed query keeps the last answer
     }
   }
-  // more connections than the commander's one, and nobody named yet: blocked at once, the name follows
-  if (connected > 1 && names.empty()) names.insert("(a second publisher, name not yet known)");
-  setIntruders(names, now);
+  update(connected, now);
 }
 
-void BaseInterlock::setIntruders(const std::set<std::string>& names, double now) {
+// Intruders: those the master lists on the topic, those that sent within kClearAfter, and one more connection
+// than the commander's while the master has not named it yet. Blocked while there is one, and for kClearAfter
+// after the last.
+void BaseInterlock::update(uint32_t connected, double now) {
+  std::set<std::string> names;
   std::string text;
   bool block = false, unblock = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    names = listed_;
+    for (auto it = messaged_.begin(); it != messaged_.end();) {
+      if (now - it->second <= kClearAfter && now >= it->second) {
+        names.insert(it->first);
+        ++it;
+      } else {
+        it = messaged_.erase(it);
+      }
+    }
+    if (connected > 1 && names.empty()) names.insert("(a second publisher, name not yet known)");
     if (!names.empty()) {
       last_seen_ = now;
       intruders_ = names;
       block = true;
-    } else if (blocked_ && now - last_seen_ >= kClearAfter) {
+    } else if (blocked_ && (now - last_seen_ >= kClearAfter || now < last_seen_)) {
       intruders_.clear();
       unblock = true;
     }

@@ -55,6 +55,19 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
       bus_.reset();
       return;
     }
+    // A synthetic source like the others (synthetic_guard.py): it announces itself, so a real base on this master
+    // refuses to move, and it stops answering if base/interface says a real base (SocketCAN) is here.
+    synthetic_pub_ = nh.advertise<std_msgs::String>("sim/synthetic_source", 1, true);
+    std_msgs::String::Ptr me(new std_msgs::String);
+    me->data = getName();
+    synthetic_pub_.publish(std_msgs::String::ConstPtr(me));
+    interface_sub_ = nh.subscribe<std_msgs::String>("base/interface", 1, [this](const std_msgs::String::ConstPtr& m) {
+      if (m->data.rfind("socketcan", 0) != 0) return;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!refused_) NODELET_FATAL("sim_ranger_base: a real base (%s) is on this ROS master: the simulated base stops "
+                                   "answering", m->data.c_str());
+      refused_ = true;
+    });
     pose_pub_ = nh.advertise<geometry_msgs::Pose2D>("sim/base_pose", 10);
     rx_pub_ = nh.advertise<CanFrame>("sim/base_rx", 50);  // every frame the host sent, for tests
     fault_sub_ = nh.subscribe("sim/base_fault", 5, &SimRangerBaseNodelet::faultCb, this);
@@ -84,6 +97,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
 
   void tick() {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (refused_) return;
     const double now = guardNow();
     // integrate over the time that really passed: a simulated clock may deliver two steps in one tick, or (its
     // clock advancing 10 ms at a time) two ticks at one instant, the second of which must not move the base
@@ -145,6 +159,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
 
   void feedback() {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (refused_) return;
     const double now = guardNow();
     const core::MotionState ms = motion();
     const uint8_t vehicle = fault_ == "estop" ? core::ranger::VEHICLE_ESTOP : core::ranger::VEHICLE_NORMAL;
@@ -178,8 +193,9 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   double last_cmd_{-1e9}, mode_change_until_{0}, rebooting_until_{0}, max_accel_{1.0}, max_decel_{4.0};
   double max_steer_rate_{2.0};
   std::string fault_;
-  ros::Publisher pose_pub_, rx_pub_;
-  ros::Subscriber fault_sub_;
+  ros::Publisher pose_pub_, rx_pub_, synthetic_pub_;
+  ros::Subscriber fault_sub_, interface_sub_;
+  bool refused_{false};  // a real base is on this master
   GuardTimer timer_;
   ros::SteadyTimer feedback_timer_;
   double last_tick_{-1.0};  // [s] guard clock of the previous physics step

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Synthetic inputs never drive the real base. With RangerBase on SocketCAN on the master, synthetic_inputs and
-sim_ft_sensor stop without publishing an input; and a real base that hears a synthetic source announce itself
+sim_ft_sensor stop without publishing an input, and a simulated base announces itself and answers nothing; and a
+real base that hears a synthetic source announce itself
 refuses to move for good, saying why in base/healthy's reason (its diagnostics). The refusal at launch time
 (demo.launch base:=can) is checked by test/python/test_launch_refusal.py."""
 import sys
@@ -12,7 +13,7 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from fuzzy_walker.msg import Skeleton
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import Pose2D, WrenchStamped
 from std_msgs.msg import Bool, String
 
 from walker_test_util import Collector
@@ -29,6 +30,8 @@ class SyntheticRefusal(unittest.TestCase):
         skeleton = Collector("body/skeleton_raw", Skeleton)
         healthy = Collector("ft/healthy", Bool)
         interface = Collector("base/interface", String)
+        sources = Collector("sim/synthetic_source", String)
+        poses = Collector("sim/base_pose", Pose2D)
         self.assertIsNotNone(interface.wait_for(lambda m: m.data == "socketcan:can0", 20.0), "no base/interface")
         deadline = time.monotonic() + 20.0
         while (alive("/synthetic_inputs") or alive("/sim_ft_sensor")) and time.monotonic() < deadline:
@@ -38,6 +41,11 @@ class SyntheticRefusal(unittest.TestCase):
         self.assertEqual(wrench.since(0), [], "a synthetic wrench was published beside a real base")
         self.assertEqual(skeleton.since(0), [], "a synthetic skeleton was published beside a real base")
         self.assertEqual(healthy.since(0), [], "a synthetic ft/healthy was published beside a real base")
+        deadline = time.monotonic() + 5.0  # each source's latched announcement, in any order
+        while not any(m.data == "/sim_base" for m in sources.since(0)) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        self.assertTrue(any(m.data == "/sim_base" for m in sources.since(0)), "the simulated base did not announce itself")
+        self.assertEqual(poses.since(0), [], "a simulated base ran beside a real base")
 
         # the base's side: a source that announces itself (and does not stop) makes it refuse, with the reason
         announce = rospy.Publisher("sim/synthetic_source", String, queue_size=1, latch=True)

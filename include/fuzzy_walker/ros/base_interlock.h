@@ -13,6 +13,7 @@
 #include <std_msgs/String.h>
 
 #include <functional>
+#include <map>
 #include <mutex>
 #include <set>
 #include <string>
@@ -46,11 +47,12 @@ class BaseInterlock {
 
  private:
   void syntheticCb(const std_msgs::String::ConstPtr& m);
-  void setIntruders(const std::set<std::string>& names, double now);
+  void update(uint32_t connected, double now);
   Hooks hooks_;
   std::string commander_, topic_;
   mutable std::mutex mutex_;
-  std::set<std::string> intruders_;
+  std::set<std::string> intruders_, listed_;  // in force; the master's last answer
+  std::map<std::string, double> messaged_;    // senders that are not the commander -> last message [s]
   double last_seen_{-1e9}, last_master_{-1e9};
   bool blocked_{false};
   ros::Publisher interface_pub_;

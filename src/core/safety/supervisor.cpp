@@ -158,7 +158,8 @@ std::vector<ArmCondition> SafetySupervisor::armingConditions(const SafetyInputs&
   const bool released = handle_fresh && s.contact == Contact::Released;
   c.push_back({"handle_released", released, released ? "nobody holds the handle"
                                                       : std::string("the handle is ") + contactName(s.contact) +
-                                                            ": the participant lets go while the walker is armed"});
+                                                            ": nobody holds it while the walker is armed (the "
+                                                            "participant takes it after)"});
   const bool base = !s.require_base || (fresh(s.base_time, p_.base_timeout) && s.base_healthy);
   c.push_back({"base_ready", base, base ? "the base is in CAN command mode without error"
                                         : "the base is not ready (see its diagnostics: e-stop, remote, mode, errors)"});
