@@ -26,7 +26,6 @@ common_apt=(
   fuzzylite libfuzzylite-dev      # the fuzzylite oracle's CLI and the benchmark's reference library
   qemu-system-x86 busybox-static kmod  # the CAN test VM
   openbox                         # a window manager for rviz screenshots under Xvfb
-  faketime                        # libfaketime: the clock-step test sets the manager's wall clock back
 )
 if [ "$os_id" = debian ] && [ "$os_version" = 12 ]; then
   branch=debian12
