@@ -31,10 +31,15 @@ endif()
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-# -Werror for this package's own code only: every third-party include directory is SYSTEM, so a warning raised
-# inside Eigen 3.3.7 (focal's, -Wdeprecated-copy under gcc 9) or a ROS header never fails the build.
+# Warnings on for this package's own code; as errors only with FW_WERROR (the test command turns it on, so a
+# warning fails CI; a lab's build with another compiler, gcc 9 on focal say, is not broken by a new warning).
+# Every third-party include directory is SYSTEM, so a warning raised inside Eigen 3.3.7 or a ROS header is none.
+option(FW_WERROR "treat this package's compiler warnings as errors" OFF)
 function(fw_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(FW_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
 endfunction()
 
 # ---------------------------------------------------------------- messages, cfg, Python

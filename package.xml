@@ -58,7 +58,9 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-opencv</exec_depend>   <!-- pose_detector: cv_bridge's Python side and MediaPipe need cv2 -->
-  <!-- mediapipe has no rosdep key: scripts/setup.sh installs it from PyPI into the project's venv -->
+  <exec_depend>rosgraph</exec_depend>
+  <!-- MediaPipe is in no distribution or ROS package, so it has no rosdep key (rosdep's pip keys do not carry it
+       either): scripts/setup.sh installs it from PyPI into the project's venv, which pose_detector runs with -->
 
   <!-- tests and benchmarks. Without a rosdep key, installed by scripts/setup.sh: scikit-fuzzy, vermin (PyPI,
        into the project's venv), fuzzylite's CLI and libfuzzylite-dev (GPL-3: the benchmark binary only, never

@@ -32,7 +32,7 @@
   <arg name="camera_info" default="/camera/color/camera_info" doc="camera:=rgbd: CameraInfo of camera_image"/>
   <arg name="camera_root_frame" default="" doc="camera:=rgbd/webcam: the camera driver's root frame (x forward, z up, e.g. realsense2_camera's camera_link), put at the walker file's camera mount (camera_name_base_link) by a static transform; empty: the lab's tf provides it"/>
   <arg name="webcam_frame" default="$(arg camera_name)_left_camera_optical_frame" doc="camera:=webcam: the optical frame of the skeleton (default: the walker file's camera mount)"/>
-  <arg name="pose_python" default="python3" doc="camera:=rgbd/webcam: the interpreter with mediapipe (scripts/setup.sh's venv)"/>
+  <arg name="pose_python" default="" doc="camera:=rgbd/webcam: the interpreter with mediapipe; empty: the project's venv (scripts/setup.sh), found by pose_detector itself, which names what to do when there is none"/>
   <arg name="pose_world_distance" default="1.0" doc="[m] camera:=webcam: the hips' assumed distance from the camera (abduction does not depend on it)"/>
   <arg name="zed_wrapper" default="true" doc="camera:=zed: start the ZED ROS wrapper here (false: it runs elsewhere)"/>
   <arg name="zed_body_model" default="2" doc="ZED object_detection/model: 2 HUMAN_BODY_FAST, 3 HUMAN_BODY_ACCURATE, 5 HUMAN_BODY_MEDIUM"/>

@@ -8,6 +8,8 @@ source "$(dirname "$0")/common.sh"
 
 fail() { echo "run_tests: $*"; echo "0 passed, 1 failed"; exit 1; }
 [ -x "$venv/bin/python" ] || fail "no venv at $venv: run scripts/setup.sh first"
+# the ROS underlay first: on Ubuntu, xacro (and rospy) live under /opt/ros/noetic, not in the venv
+source_ros
 "$venv/bin/python" -c 'import pytest, skfuzzy, xacro' 2>/dev/null || fail "the venv at $venv is incomplete: run scripts/setup.sh"
 [ -x "$venv/bin/vermin" ] || fail "no vermin in $venv: run scripts/setup.sh"
 [ -f "$state/can_vm/vmlinuz" ] || fail "no kernel for the CAN test VM in $state/can_vm: run scripts/setup.sh"
@@ -27,7 +29,7 @@ fi
 [ -n "$eigen337" ] || fail "no Eigen 3.3.7 headers for the Noetic compile check: set FW_EIGEN337_DIR=<dir with Eigen/Core>"
 
 export FW_ZED_FIXTURE=1
-"$here/scripts/build.sh" all tests -DFW_PYTEST_PYTHON="$venv/bin/python" -DFW_COMPAT_EIGEN_DIR="$eigen337" \
+"$here/scripts/build.sh" all tests -DFW_WERROR=ON -DFW_PYTEST_PYTHON="$venv/bin/python" -DFW_COMPAT_EIGEN_DIR="$eigen337" \
   -DFW_VERMIN="$venv/bin/vermin" || fail "build failed"
 expected="$pkg_build/expected_test_results.txt"
 [ -f "$expected" ] || fail "the build wrote no list of expected test results ($expected)"

@@ -107,7 +107,7 @@ endforeach()
 add_library(fw_clock_shift MODULE test/integration/clock_shift.c)
 target_link_libraries(fw_clock_shift ${CMAKE_DL_LIBS})
 set_target_properties(fw_clock_shift PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-target_compile_options(fw_clock_shift PRIVATE -Wall -Wextra -Werror)
+fw_warnings(fw_clock_shift)
 add_dependencies(tests fw_clock_shift)
 
 # zero-copy hand-over: the probe nodelet lives in the test binary (no test plugin is exported)
