@@ -121,12 +121,12 @@ fw_warnings(${PROJECT_NAME}_io)
 
 # ---------------------------------------------------------------- nodelets (thin wrappers of the core)
 add_library(${PROJECT_NAME}_nodelets
-  src/nodelets/conversions.cpp
+  src/ros/conversions.cpp
   src/ros/handle_stage.cpp
   src/ros/callback_thread.cpp
   src/ros/base_interlock.cpp
-  src/nodelets/ft_input.cpp
-  src/nodelets/keypoint_input.cpp
+  src/nodelets/handle_stage.cpp
+  src/nodelets/skeleton_filter.cpp
   src/nodelets/abduction_estimator.cpp
   src/nodelets/admittance_controller.cpp
   src/nodelets/fuzzy_controller.cpp

@@ -1,8 +1,8 @@
 <library path="lib/libfuzzy_walker_nodelets">
-  <class name="fuzzy_walker/FtInput" type="fuzzy_walker::FtInputNodelet" base_class_type="nodelet::Nodelet">
+  <class name="fuzzy_walker/HandleStage" type="fuzzy_walker::HandleStageNodelet" base_class_type="nodelet::Nodelet">
     <description>Tares the handle wrench (ft/raw to ft/wrench) and derives push force and yaw torque (ft/handle).</description>
   </class>
-  <class name="fuzzy_walker/KeypointInput" type="fuzzy_walker::KeypointInputNodelet" base_class_type="nodelet::Nodelet">
+  <class name="fuzzy_walker/SkeletonFilter" type="fuzzy_walker::SkeletonFilterNodelet" base_class_type="nodelet::Nodelet">
     <description>Brings 3D BODY_18 skeletons into the walker frame and flags unusable joints (body/skeleton).</description>
   </class>
   <class name="fuzzy_walker/AbductionEstimator" type="fuzzy_walker::AbductionEstimatorNodelet" base_class_type="nodelet::Nodelet">
@@ -28,5 +28,12 @@
   </class>
   <class name="fuzzy_walker/SafetySupervisor" type="fuzzy_walker::SafetySupervisorNodelet" base_class_type="nodelet::Nodelet">
     <description>Owns the final command (cmd/vel to cmd/safe): fault rules, e-stop, degraded mode, limits.</description>
+  </class>
+  <!-- deprecated names, kept so that launch files written for them still load (CHANGELOG.rst, 0.3.0) -->
+  <class name="fuzzy_walker/FtInput" type="fuzzy_walker::HandleStageNodelet" base_class_type="nodelet::Nodelet">
+    <description>Deprecated: the old name of fuzzy_walker/HandleStage.</description>
+  </class>
+  <class name="fuzzy_walker/KeypointInput" type="fuzzy_walker::SkeletonFilterNodelet" base_class_type="nodelet::Nodelet">
+    <description>Deprecated: the old name of fuzzy_walker/SkeletonFilter.</description>
   </class>
 </library>

@@ -27,7 +27,7 @@ def run(cmd, **kw):
 # The walker's defaults (walker.launch): the handle stage in FtDriver's thread, ft/handle at ft_handle_rate, the
 # send tick locked to the commands' phase (every column but the free-running one).
 DEFAULT = "driver_100"
-COLUMNS = [("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
+COLUMNS = [("old", "old path: HandleStage, every sample"), ("driver", "driver stage, every sample"),
            ("driver_100", "driver stage, 100 Hz"),
            ("driver_100_nocoalesce", "driver stage, 100 Hz, a read per datagram"), ("driver_100_free", "driver stage, 100 Hz, free-running tick"),
            ("driver_100_own_threads", "driver stage, 100 Hz, a control thread per nodelet"),

@@ -10,7 +10,7 @@ the stack's figures less: the simulated sensor, and the simulated base in a proc
 script (the skeleton source and the meter) lowers itself to nice 10 too once it has started the graph: its
 figures are the stack's own stamps and clock readings, so it need not compete with the stack for a core. Each
 configuration of CONFIGS runs in turn:
-- old: the F/T path before issue 18, FtInput on ft/raw with ft/handle for every sample;
+- old: the F/T path before issue 18, HandleStage on ft/raw with ft/handle for every sample;
 - driver: the handle stage in FtDriver's receive thread (where walker.launch puts it), every sample;
 - driver_100: the same, ft/handle at 100 Hz as the mean of the samples in between (walker.launch's default),
   with FtDriver ~coalesce (about four socket reads per ft/handle window);

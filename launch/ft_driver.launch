@@ -10,7 +10,7 @@
   <arg name="frame_id" default="ft_sensor"/>
   <arg name="decimation" default="1"/>
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-99) of the receive thread; 0: normal scheduling"/>
-  <arg name="handle_stage" default="false" doc="true: the handle quantities (ft/handle, parameters under ft_input) in the receive thread, ft/raw only while subscribed"/>
+  <arg name="handle_stage" default="false" doc="true: the handle quantities (ft/handle, parameters under handle_stage) in the receive thread, ft/raw only while subscribed"/>
   <arg name="coalesce" default="true" doc="with handle_stage: sleep between reads until just before the sample that closes the next ft/handle window (about four reads a window, not one per datagram)"/>
   <node pkg="nodelet" type="nodelet" name="ft_driver" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FtDriver' + ('' if standalone else ' ' + manager))" output="screen">
     <param name="address" value="$(arg address)"/>

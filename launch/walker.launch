@@ -15,8 +15,8 @@
        Base:   RangerBase on can_device (SocketCAN). base_interface:=inproc puts it on an in-process CAN wire
                instead, for the simulator and the hardware-in-the-loop test; base_interface:=unix on a wire to a
                simulated base in another process (the benchmark).
-       Then the handle stage (ft/handle; in FtDriver's receive thread, or the FtInput nodelet when the F/T
-       data comes from elsewhere or ft_handle_in_driver:=false), KeypointInput, AbductionEstimator, both controllers, the SafetySupervisor (always between
+       Then the handle stage (ft/handle; in FtDriver's receive thread, or the HandleStage nodelet when the F/T
+       data comes from elsewhere or ft_handle_in_driver:=false), SkeletonFilter, AbductionEstimator, both controllers, the SafetySupervisor (always between
        the controllers and the base), WalkerViz, robot_state_publisher with the walker's URDF, and the
        diagnostic aggregator.
        Synthetic inputs and simulated devices are never part of this file: see demo.launch. -->
@@ -41,7 +41,7 @@
   <arg name="ft_port" default="49152" doc="its RDT UDP port"/>
   <arg name="ft_calibration_url" default="http://$(arg ft_address)/netftcalapi.xml"/>
   <arg name="ft_mode" default="realtime" doc="RDT streaming: realtime (0x0002) or buffered (0x0003)"/>
-  <arg name="ft_handle_in_driver" default="true" doc="with ft_source:=driver: the handle stage runs in FtDriver's receive thread (no FtInput nodelet, one hop less); false: FtInput on ft/raw"/>
+  <arg name="ft_handle_in_driver" default="true" doc="with ft_source:=driver: the handle stage runs in FtDriver's receive thread (no HandleStage nodelet, one hop less); false: HandleStage on ft/raw"/>
   <arg name="ft_coalesce" default="true" doc="with the handle stage in FtDriver's thread: it reads the socket about four times per ft/handle window instead of once per datagram (FtDriver ~coalesce; off under a simulated clock)"/>
   <arg name="ft_handle_rate" default="100" doc="[Hz] ft/handle rate: 30-2000 as the mean of the samples in between (the handle stage's ~handle_rate; 100 by default: the controllers step at 50 Hz), or 0 every F/T sample"/>
   <arg name="base_interface" default="socketcan" doc="socketcan (the real base on can_device), inproc (simulator, hardware-in-the-loop test) or unix (simulated base in another process, bench/)"/>
@@ -92,7 +92,7 @@
     <arg name="handle_stage" value="$(arg ft_handle_in_driver)"/>
     <arg name="coalesce" value="$(arg ft_coalesce)"/>
   </include>
-  <include file="$(find fuzzy_walker)/launch/ft_input.launch">
+  <include file="$(find fuzzy_walker)/launch/handle_stage.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
@@ -142,7 +142,7 @@
     <remap from="camera/depth" to="$(arg camera_depth)"/>
     <remap from="camera/camera_info" to="$(arg camera_info)"/>
   </node>
-  <include if="$(eval camera != 'none')" file="$(find fuzzy_walker)/launch/keypoint_input.launch">
+  <include if="$(eval camera != 'none')" file="$(find fuzzy_walker)/launch/skeleton_filter.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="standalone" value="$(arg standalone)"/>
     <arg name="base_frame" value="$(arg base_frame)"/>

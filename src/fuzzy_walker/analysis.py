@@ -370,7 +370,7 @@ def profile_from(result, width_rule="paper", torque_source="sensor"):
     else:
         if "grip" not in t1["S"]:
             raise AnalysisError("the recording has no grip torque (ft/handle grip_torque); calibrate the "
-                                "sensor-torque terms or record with this version's FtInput")
+                                "sensor-torque terms or record with this version's HandleStage")
         straight = t1["S"]["grip"][0]
         tc = [t1["R"]["grip"][0] - straight, 0.0, t1["L"]["grip"][0] - straight]
         tsd = [t1[k]["grip_raw"][1] for k in "RSL"]

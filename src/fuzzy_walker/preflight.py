@@ -104,7 +104,7 @@ def check_tare(rec, max_force, max_torque):
     with rec.lock:
         w = list(rec.wrench)
     if not w:
-        return [Check("tare", False, "no ft/wrench", "the tared wrench on ft/wrench", "is ft_input running?")]
+        return [Check("tare", False, "no ft/wrench", "the tared wrench on ft/wrench", "is handle_stage running?")]
     f = sum(x for x, _ in w) / len(w)
     t = sum(y for _, y in w) / len(w)
     return [Check("tare", f <= max_force and t <= max_torque, "|F| %.2f N, |T| %.3f N m with no hand" % (f, t),

@@ -1,7 +1,7 @@
 // ATI Axia80 / Net F/T driver over RDT (UDP 49152): a receive thread streams every record at the sensor's
 // rate, with sequence tracking, calibration from the sensor's XML, tare, diagnostics and a healthy signal.
-// With ~handle_stage the same thread also computes the handle quantities (HandleStage, named ft_input as the
-// FtInput nodelet is), so a record reaches ft/handle without a hop through a callback queue; ft/raw is then
+// With ~handle_stage the same thread also computes the handle quantities (HandleStage, named handle_stage as the
+// HandleStage nodelet is), so a record reaches ft/handle without a hop through a callback queue; ft/raw is then
 // built only while someone subscribes.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/WrenchStamped.h>
@@ -28,7 +28,7 @@
 #include "fuzzy_walker/io/rdt_client.h"
 #include "fuzzy_walker/io/realtime.h"
 #include "fuzzy_walker/ros/conversions.h"
-#include "fuzzy_walker/ros/guard_clock.h"
+#include "fuzzy_walker/ros/watchdog_clock.h"
 #include "fuzzy_walker/ros/handle_stage.h"
 
 namespace fuzzy_walker {
@@ -88,11 +88,11 @@ class FtDriverNodelet : public nodelet::Nodelet {
     tare_.setSamples(static_cast<std::size_t>(tare_samples_));
     software_tare_ = tare_mode == "software";
     if (handle_stage_) {
-      ros::NodeHandle stage_nh(nh, "ft_input");  // the stage's name wherever it runs
+      ros::NodeHandle stage_nh(nh, "handle_stage");  // the stage's name wherever it runs
       std::string why;
       stage_.reset(new HandleStage);
       if (!stage_->init(nh, stage_nh, &why)) {
-        NODELET_FATAL("ft_driver: the handle stage (ft_input): %s; not starting: ft/healthy stays false", why.c_str());
+        NODELET_FATAL("ft_driver: the handle stage (handle_stage): %s; not starting: ft/healthy stays false", why.c_str());
         stage_.reset();
         return;
       }
@@ -132,11 +132,11 @@ class FtDriverNodelet : public nodelet::Nodelet {
     return address == "localhost" || address.rfind("127.", 0) == 0 || address == "::1";
   }
 
-  // Silence is judged on the guard clock (guard_clock.h): monotonic on the walker, so a wall-clock step cannot
+  // Silence is judged on the watchdog clock (watchdog_clock.h): monotonic on the walker, so a wall-clock step cannot
   // make a silent sensor look alive; the simulated clock in a simulation, where the simulated sensor's records
   // follow it, so a stall of the simulation (its clock stands still too) is no silence. The stamps of the records
   // are ROS time (the wall clock on the walker), placed on the sensor's sample clock.
-  static double monoNow() { return guardNow(); }
+  static double monoNow() { return watchdogNow(); }
   static double wallNow() { return ros::Time::now().toSec(); }
 
   void receiveLoop() {
@@ -248,7 +248,7 @@ class FtDriverNodelet : public nodelet::Nodelet {
     if (rdt::statusIsError(r.status) || ++decimation_count_ % decimation_ != 0) return;  // never publish suspect data
     ++published_;
     const bool handle_out = stage_ && stage_->process(v, stamp, frame_id_);
-    // FtInput subscribes when it does the handle stage; otherwise ft/raw is for tools and recordings only
+    // HandleStage subscribes when it does the handle stage; otherwise ft/raw is for tools and recordings only
     if (pub_.getNumSubscribers() > 0) pub_.publish(wrenchMsg(v, stamp, frame_id_));
     // Monitoring only: when the stack had the samples whose stamps a command can carry (with the stage, those
     // that closed an ft/handle message; without it, every published one). After the control path's publish.

@@ -53,7 +53,7 @@ class FuzzyControllerNodelet : public ControllerNodelet<FuzzyControllerConfig> {
   void abductionCb(const Abduction::ConstPtr& msg) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);  // the step reads it from the F/T callback
     abduction_ = msg;
-    abduction_received_ = guardNow();
+    abduction_received_ = watchdogNow();
     abduction_mark_ = markCallback(abduction_received_);
   }
 

@@ -33,7 +33,7 @@
 #include "fuzzy_walker/core/step_scheduler.h"
 #include "fuzzy_walker/ros/base_interlock.h"
 #include "fuzzy_walker/ros/callback_thread.h"
-#include "fuzzy_walker/ros/guard_clock.h"
+#include "fuzzy_walker/ros/watchdog_clock.h"
 
 namespace fuzzy_walker {
 
@@ -142,8 +142,8 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     pnh.param<std::string>("control_thread", control_thread, kSharedControlThread);
     send_ = controlThread("", "fw_base_send");
     commands_ = control_thread.empty() ? send_ : CallbackThread::shared(control_thread);
-    ros::NodeHandle send_nh = send_->handle(nh);
-    cmd_sub_ = commands_->handle(nh).subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
+    ros::NodeHandle send_nh = send_->nodeHandle(nh);
+    cmd_sub_ = commands_->nodeHandle(nh).subscribe("base/cmd", 5, &RangerBaseNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     running_ = true;
     rx_ = std::thread(&RangerBaseNodelet::receiveLoop, this);  // blocking reads never run on the callback queue
     // With ~phase_lock the send tick's phase follows the commands' (core::SendPhase): each 0x111 goes out
@@ -172,7 +172,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
       NODELET_WARN_THROTTLE(1.0, "ranger_base: non-finite command rejected; sending zero");
     driver_->setCommand(v, w, now());
     std::lock_guard<std::mutex> lock(timing_mutex_);
-    phase_.onCommand(guardNow());
+    phase_.onCommand(watchdogNow());
     cmd_stamp_ = msg->header.stamp;
     cmd_arrival_ = (ros::Time::now() - msg->header.stamp).toSec();
     cmd_new_ = true;
@@ -246,14 +246,14 @@ class RangerBaseNodelet : public nodelet::Nodelet {
     if (phase_lock_) {
       // the next frame from this tick's scheduled instant (a late tick does not push the stream back)
       std::lock_guard<std::mutex> lock(timing_mutex_);
-      const double at = guardNow(), scheduled = at - lateness;
+      const double at = watchdogNow(), scheduled = at - lateness;
       timer_.rearm(std::max(0.001, phase_.next(scheduled) - at));
     }
     publishTiming();
     const io::RangerStatus s = driver_->status(t);
     publishHealth(s);
     // odometry integrates the time the graph runs on (simulated in a trial), the CAN timing above is physical
-    const double t_odom = guardNow();
+    const double t_odom = watchdogNow();
     double dt = last_tick_ > 0 ? t_odom - last_tick_ : 1.0 / rate_;
     last_tick_ = t_odom;
     if (!(dt > 0.0) || dt > 0.1) dt = 1.0 / rate_;
@@ -373,7 +373,7 @@ class RangerBaseNodelet : public nodelet::Nodelet {
   ros::Subscriber cmd_sub_;
   BaseInterlock interlock_;
   ros::ServiceServer enable_srv_;
-  GuardTimer timer_, slow_timer_;
+  WatchdogTimer timer_, slow_timer_;
   double last_tick_{0.0};
   tf2_ros::TransformBroadcaster tf_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

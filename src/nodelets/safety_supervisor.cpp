@@ -29,7 +29,7 @@
 #include "fuzzy_walker/core/step_scheduler.h"
 #include "fuzzy_walker/ros/conversions.h"
 #include "fuzzy_walker/ros/callback_thread.h"
-#include "fuzzy_walker/ros/guard_clock.h"
+#include "fuzzy_walker/ros/watchdog_clock.h"
 
 namespace fuzzy_walker {
 
@@ -80,7 +80,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     std::string control_thread;
     pnh.param<std::string>("control_thread", control_thread, kSharedControlThread);
     control_ = controlThread(control_thread, "fw_supervisor");
-    ros::NodeHandle control_nh = control_->handle(nh);
+    ros::NodeHandle control_nh = control_->nodeHandle(nh);
     cmd_sub_ = control_nh.subscribe("cmd/vel", 5, &SafetySupervisorNodelet::cmdCb, this, ros::TransportHints().tcpNoDelay());
     subs_.push_back(control_nh.subscribe("ft/handle", 20, &SafetySupervisorNodelet::handleCb, this, ros::TransportHints().tcpNoDelay()));
     subs_.push_back(nh.subscribe<std_msgs::Bool>("ft/healthy", 5, [this](const std_msgs::Bool::ConstPtr& m) {
@@ -158,8 +158,8 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  // every freshness judgement is on the guard clock (monotonic on the walker, ROS time in a simulation)
-  static double now() { return guardNow(); }
+  // every freshness judgement is on the watchdog clock (monotonic on the walker, ROS time in a simulation)
+  static double now() { return watchdogNow(); }
 
   static constexpr double kDeg = M_PI / 180.0;  // Safety.cfg gives turn rates in deg/s, the core takes rad/s
 
@@ -363,7 +363,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   core::SafetyParams ceiling_;
   core::SafetyInputs in_;
   bool allow_multiple_commanders_{false};
-  std::map<std::string, double> callers_;  // cmd/vel caller id -> last seen [s, guard clock]
+  std::map<std::string, double> callers_;  // cmd/vel caller id -> last seen [s, watchdog clock]
   std::string commanders_reason_;
   ros::Subscriber cmd_sub_;
   double rate_{50.0};
@@ -379,7 +379,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   ros::Publisher cmd_pub_, state_pub_;
   std::vector<ros::Subscriber> subs_;
   ros::ServiceServer engage_srv_, release_srv_, arm_srv_, disarm_srv_, check_srv_;
-  GuardTimer timer_;
+  WatchdogTimer timer_;
   std::string last_reason_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::SteadyTimer diag_timer_;

@@ -5,7 +5,7 @@
 
 #include "fuzzy_walker/HandleInput.h"
 #include "fuzzy_walker/ros/conversions.h"
-#include "fuzzy_walker/ros/guard_clock.h"
+#include "fuzzy_walker/ros/watchdog_clock.h"
 #include "fuzzy_walker/ros/working_side.h"
 
 namespace fuzzy_walker {
@@ -102,7 +102,7 @@ void HandleStage::reconfigure(HandleConfig& c) {
     *w = core::checkCeiling(p, ceiling_);
     return w->empty() && model_.contact().configure(p, w);
   };
-  if (!guard_.update(c, apply, &why)) ROS_ERROR("ft_input: contact parameters refused, the ones in force stay: %s", why.c_str());
+  if (!guard_.update(c, apply, &why)) ROS_ERROR("handle_stage: contact parameters refused, the ones in force stay: %s", why.c_str());
 }
 
 // The sensor's mount and the grip are static (the walker's URDF): looked up once, handle input withheld until
@@ -119,16 +119,16 @@ bool HandleStage::haveGeometry(const std::string& sensor_frame) {
     geometry_.grip = Eigen::Vector3d(grip.transform.translation.x, grip.transform.translation.y,
                                      grip.transform.translation.z);
   } catch (const tf2::TransformException& e) {
-    ROS_WARN_THROTTLE(1.0, "ft_input: no transform %s <- %s <- %s yet (%s); handle input withheld", base_frame_.c_str(),
+    ROS_WARN_THROTTLE(1.0, "handle_stage: no transform %s <- %s <- %s yet (%s); handle input withheld", base_frame_.c_str(),
                       sensor_frame.c_str(), grip_frame_.c_str(), e.what());
     return false;
   }
   std::string why;
   if (!model_.configure(geometry_, &why)) {
-    ROS_ERROR_THROTTLE(5.0, "ft_input: the sensor's mount is unusable (%s); handle input withheld", why.c_str());
+    ROS_ERROR_THROTTLE(5.0, "handle_stage: the sensor's mount is unusable (%s); handle input withheld", why.c_str());
     return false;
   }
-  ROS_INFO("ft_input: %s grip at (%.3f, %.3f, %.3f) m in %s", core::sideName(side_), geometry_.grip.x(),
+  ROS_INFO("handle_stage: %s grip at (%.3f, %.3f, %.3f) m in %s", core::sideName(side_), geometry_.grip.x(),
            geometry_.grip.y(), geometry_.grip.z(), sensor_frame.c_str());
   have_geometry_ = true;
   // nothing more to look up: the listener's thread (a 100 Hz poll) and its /tf subscriptions go
@@ -144,16 +144,16 @@ double HandleStage::nextDue() {
 
 void HandleStage::streamRestarted(const std::string& why) {
   boost::recursive_mutex::scoped_lock lock(mutex_);
-  if (tared_) ROS_WARN("ft_input: the F/T stream restarted (%s): the host tare is void; tare again (ft/tare)", why.c_str());
+  if (tared_) ROS_WARN("handle_stage: the F/T stream restarted (%s): the host tare is void; tare again (ft/tare)", why.c_str());
   tared_ = false;
   model_.tare().setSamples(static_cast<std::size_t>(tare_samples_));  // a tare averages this stream's samples only
 }
 
 bool HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, const std::string& frame) {
   boost::recursive_mutex::scoped_lock lock(mutex_);
-  // a gap this long is a new stream (a sensor that came back may carry another bias); on the guard clock, so a
+  // a gap this long is a new stream (a sensor that came back may carry another bias); on the watchdog clock, so a
   // stalled simulation is no gap
-  const double arrival = guardNow();
+  const double arrival = watchdogNow();
   if (last_arrival_ >= 0.0 && (arrival - last_arrival_ > stream_gap_ || arrival < last_arrival_))
     streamRestarted("no sample for " + std::to_string(arrival - last_arrival_) + " s");
   last_arrival_ = arrival;
@@ -162,11 +162,11 @@ bool HandleStage::process(const core::Wrench6& raw, const ros::Time& stamp, cons
   core::HandleSample h;
   // The contact test measures how fast the effort falls on the samples' own stamps (the sensor's time,
   // core::SampleClock), which stay evenly spaced when records arrive in bursts of a packet; arrival times would
-  // not. It is not a watchdog: the freshness checks downstream run on the guard clock.
-  const double t = stamp.isZero() ? guardNow() : stamp.toSec();
+  // not. It is not a watchdog: the freshness checks downstream run on the watchdog clock.
+  const double t = stamp.isZero() ? watchdogNow() : stamp.toSec();
   if (!model_.update(raw, t, &tared, &h)) {
     ++rejected_;
-    ROS_WARN_THROTTLE(1.0, "ft_input: dropped %lu wrench samples with NaN/Inf", rejected_);
+    ROS_WARN_THROTTLE(1.0, "handle_stage: dropped %lu wrench samples with NaN/Inf", rejected_);
     return false;
   }
   if (wrench_pub_.getNumSubscribers() > 0) wrench_pub_.publish(wrenchMsg(tared, stamp, frame));  // lazy: not on the control path
@@ -199,10 +199,10 @@ bool HandleStage::tare(std_srvs::Trigger::Request&, std_srvs::Trigger::Response&
   res.message = res.success ? "bias set from " + std::to_string(model_.tare().samples()) + " samples"
                             : "tare refused: " + why + " (nobody may touch the handle)";
   if (res.success) tared_ = true;
-  else ROS_WARN("ft_input: %s", res.message.c_str());
+  else ROS_WARN("handle_stage: %s", res.message.c_str());
   if (res.success) {
     const core::Wrench6& b = model_.tare().bias();
-    ROS_INFO("ft_input: tared (force %.2f %.2f %.2f N, torque %.3f %.3f %.3f N m)", b[0], b[1], b[2], b[3], b[4], b[5]);
+    ROS_INFO("handle_stage: tared (force %.2f %.2f %.2f N, torque %.3f %.3f %.3f N m)", b[0], b[1], b[2], b[3], b[4], b[5]);
   }
   return true;
 }

@@ -23,7 +23,7 @@
 #include "fuzzy_walker/core/base/ackermann.h"
 #include "fuzzy_walker/core/base/ranger_protocol.h"
 #include "fuzzy_walker/io/can_bus.h"
-#include "fuzzy_walker/ros/guard_clock.h"
+#include "fuzzy_walker/ros/watchdog_clock.h"
 
 namespace fuzzy_walker {
 
@@ -71,7 +71,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     pose_pub_ = nh.advertise<geometry_msgs::Pose2D>("sim/base_pose", 10);
     rx_pub_ = nh.advertise<CanFrame>("sim/base_rx", 50);  // every frame the host sent, for tests
     fault_sub_ = nh.subscribe("sim/base_fault", 5, &SimRangerBaseNodelet::faultCb, this);
-    // The guard clock: ROS time under use_sim_time, so a trial runs the base at the simulated clock like every
+    // The watchdog clock: ROS time under use_sim_time, so a trial runs the base at the simulated clock like every
     // other node; monotonic otherwise, like a real base's own clock. A wall-clock timer here stalled for seconds
     // when the wall clock was set back (clock_step.test: roscpp's wall timer thread waited out the step), so the
     // simulated base stopped moving and reporting frames while the stack under test was fine.
@@ -87,7 +87,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     NODELET_INFO("sim_ranger_base: fault \"%s\"", fault_.c_str());
     if (fault_ == "standby") {
       control_mode_ = core::ranger::CONTROL_STANDBY;
-      rebooting_until_ = guardNow() + 0.5;
+      rebooting_until_ = watchdogNow() + 0.5;
     } else if (fault_ == "rc") {
       control_mode_ = core::ranger::CONTROL_RC;
     } else if (fault_ == "none" && control_mode_ == core::ranger::CONTROL_RC) {
@@ -98,7 +98,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   void tick() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (refused_) return;
-    const double now = guardNow();
+    const double now = watchdogNow();
     // integrate over the time that really passed: a simulated clock may deliver two steps in one tick, or (its
     // clock advancing 10 ms at a time) two ticks at one instant, the second of which must not move the base
     double dt = now - last_tick_;
@@ -160,7 +160,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   void feedback() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (refused_) return;
-    const double now = guardNow();
+    const double now = watchdogNow();
     const core::MotionState ms = motion();
     const uint8_t vehicle = fault_ == "estop" ? core::ranger::VEHICLE_ESTOP : core::ranger::VEHICLE_NORMAL;
     send({core::ranger::kSystemState, vehicle, control_mode_, 0x00, 0xF0, 0x00, 0x00, 0x00, count_++});
@@ -196,9 +196,9 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   ros::Publisher pose_pub_, rx_pub_, synthetic_pub_;
   ros::Subscriber fault_sub_, interface_sub_;
   bool refused_{false};  // a real base is on this master
-  GuardTimer timer_;
+  WatchdogTimer timer_;
   ros::SteadyTimer feedback_timer_;
-  double last_tick_{-1.0};  // [s] guard clock of the previous physics step
+  double last_tick_{-1.0};  // [s] watchdog clock of the previous physics step
   double since_pose_{0.0}, pose_rate_{50.0};
   std::mutex mutex_;  // the physics (guard timer), the feedback (steady timer) and the fault callback
   static constexpr double kStep = 0.005;   // [s] physics and command handling

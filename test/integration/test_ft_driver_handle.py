@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The handle stage in FtDriver's receive thread: ft/handle at ~handle_rate (100 Hz) on the sensor's sample clock
-with no FtInput nodelet in the graph; the stage keeps its name (its reconfigure server and ft/tare under
-ft_input); ft/raw comes at the sensor's rate once someone subscribes; ft/receipts, once subscribed, lists exactly
+with no HandleStage nodelet in the graph; the stage keeps its name (its reconfigure server and ft/tare under
+handle_stage); ft/raw comes at the sensor's rate once someone subscribes; ft/receipts, once subscribed, lists exactly
 the samples that closed an ft/handle message, each read after its sample time, in batches; with ~coalesce (the
 default) the receive thread reads its socket a few times per ft/handle window, not once per datagram, and still
 reads each window's closing sample as it arrives."""
@@ -32,10 +32,10 @@ class DriverHandle(unittest.TestCase):
         print("ft/handle: %.1f Hz of sample stamps" % rate)
         self.assertAlmostEqual(rate, 100.0, delta=3.0)
         self.assertTrue(all(m.header.frame_id == "ft_sensor" for m in msgs))
-        self.assertNotIn("/ft_input", rosnode.get_node_names(), "an FtInput nodelet runs beside the driver's stage")
+        self.assertNotIn("/handle_stage", rosnode.get_node_names(), "an HandleStage nodelet runs beside the driver's stage")
 
         # the stage under its own name: reconfigure and the host tare
-        client = Client("ft_input", timeout=10.0)
+        client = Client("handle_stage", timeout=10.0)
         cfg = client.update_configuration({"contact_hold_effort": 9.0})
         self.assertAlmostEqual(cfg["contact_hold_effort"], 9.0)
         rospy.wait_for_service("ft/tare", 5.0)

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """pose_detector on a real photograph (skimage.data.astronaut(), 512 x 512) streamed as camera/image at 10 Hz,
 through walker.launch (hil.launch) with camera:=rgbd (pose_detector -> KeypointDepthInput with a synthetic
-aligned depth image -> KeypointInput -> AbductionEstimator) or camera:=webcam (pose_detector's world landmarks ->
-KeypointInput -> AbductionEstimator); the mode is the test's ~mode, the images' frame its ~frame (the walker
+aligned depth image -> SkeletonFilter -> AbductionEstimator) or camera:=webcam (pose_detector's world landmarks ->
+SkeletonFilter -> AbductionEstimator); the mode is the test's ~mode, the images' frame its ~frame (the walker
 file's camera optical frame, which is in the walker's URDF).
 
 Checks: nose, neck and both shoulders found at image positions consistent with the photograph; in rgbd their 3D

@@ -1,4 +1,4 @@
-// Zero-copy hand-over through the keypoint stage: a probe and KeypointInput share one nodelet loader (as they
+// Zero-copy hand-over through the keypoint stage: a probe and SkeletonFilter share one nodelet loader (as they
 // would share the walker's manager), and every skeleton that comes back must be the very object the probe
 // published. The probe lives in this test binary, created through the loader's factory, so the installed
 // package exports no test-only plugin.
@@ -62,7 +62,7 @@ TEST(ZeroCopy, keypointStageForwardsTheSameObject) {
   });
   const nodelet::M_string remappings;
   const nodelet::V_string argv;
-  ASSERT_TRUE(loader.load("/keypoint_input", "fuzzy_walker/KeypointInput", remappings, argv));
+  ASSERT_TRUE(loader.load("/skeleton_filter", "fuzzy_walker/SkeletonFilter", remappings, argv));
   ASSERT_TRUE(loader.load("/zero_copy_probe", "test/ZeroCopyProbe", remappings, argv));
   // the loader owns the probe from here: its timer must go before the loader's callback queues do
   ZeroCopyProbe* const p = probe.get();

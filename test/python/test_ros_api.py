@@ -55,7 +55,8 @@ def test_every_static_name_of_a_nodelet_is_in_its_section(source):
     section = sections().get(NODELETS[source])
     assert section is not None, "doc/ros_api.md has no section ### %s" % NODELETS[source]
     missing = ["~" + p for p in PARAM.findall(code) if "`~%s`" % p not in section]
-    missing += [t for t in TOPIC.findall(code) + SERVICE.findall(code) if "`%s`" % t not in section]
+    missing += [t for t in TOPIC.findall(code) + SERVICE.findall(code)
+                if "`%s`" % t not in section and "`~%s`" % t not in section]  # ~: on the private handle
     assert not missing, "doc/ros_api.md, %s, does not name %s (declared in %s)" % (
         NODELETS[source], ", ".join(sorted(set(missing))), source)
 

@@ -187,7 +187,7 @@ def grip_against_wrist(handle, truth, chunk=5.0, max_lag=1.0, k=25):
 
 
 def test_grip_torque_from_the_simulated_sensor_is_the_users_wrist_torque(run):
-    """FtInput's grip torque, computed from the simulated Axia80's wrench and the walker's grip point, equals the
+    """HandleStage's grip torque, computed from the simulated Axia80's wrench and the walker's grip point, equals the
     virtual user's ground-truth wrist torque (the sensor adds only its count resolution), while the sensor's own
     torque carries the push's lever arm."""
     import numpy as np

@@ -1,4 +1,4 @@
-// The decimated ft/handle (FtInput ~handle_rate): the boxcar mean and its contact, the output schedule on the
+// The decimated ft/handle (HandleStage ~handle_rate): the boxcar mean and its contact, the output schedule on the
 // samples' stamps, and what the controller's 50 Hz step sees of a 2 Hz wrist twist on a vibrating handle.
 #include <gtest/gtest.h>
 

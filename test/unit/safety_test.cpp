@@ -109,7 +109,7 @@ TEST(Safety, EveryFaultStopsWithin100ms) {
       {SafetyRule::BaseFault, [](SafetyInputs& s) { s.base_healthy = false; }},
       {SafetyRule::BaseFault, [](SafetyInputs& s) { s.base_time = -1; }},
       {SafetyRule::FtStale, [](SafetyInputs& s) { s.handle_time = s.now - 0.12; }},
-      // from "after now": the clock went back (the guard clock is monotonic on the walker, but not in a bag)
+      // from "after now": the clock went back (the watchdog clock is monotonic on the walker, but not in a bag)
       {SafetyRule::FtStale, [](SafetyInputs& s) { s.handle_time = s.now + 1.0; }},
       {SafetyRule::NoHand, [](SafetyInputs& s) { s.contact = Contact::Released; }},
       {SafetyRule::ContactDoubtful, [](SafetyInputs& s) { s.contact = Contact::Doubtful; }},

@@ -42,7 +42,7 @@ class CallbackThread {
   /// Starts the thread; `name` (at most 15 characters) is what top -H and /proc/<pid>/task/*/comm show.
   void start(const std::string& name);
   /// `nh` with its subscriptions, timers and services served by this thread.
-  ros::NodeHandle handle(const ros::NodeHandle& nh) {
+  ros::NodeHandle nodeHandle(const ros::NodeHandle& nh) {
     ros::NodeHandle h(nh);
     h.setCallbackQueue(&queue_);
     return h;

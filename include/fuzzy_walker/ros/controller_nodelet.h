@@ -22,7 +22,7 @@
 #include "fuzzy_walker/ros/callback_thread.h"
 #include "fuzzy_walker/ros/config_params.h"
 #include "fuzzy_walker/ros/conversions.h"
-#include "fuzzy_walker/ros/guard_clock.h"
+#include "fuzzy_walker/ros/watchdog_clock.h"
 
 namespace fuzzy_walker {
 
@@ -86,10 +86,10 @@ class ControllerNodelet : public nodelet::Nodelet {
     return said.empty() ? "nothing learnt to reset" : said;
   }
   /// Adds what the derived controller knows (e.g. the abduction) to the input of this period.
-  /// `now` is on the guard clock (guard_clock.h); `tick_lateness`: how late a timer tick runs (0 on a sample).
+  /// `now` is on the watchdog clock (watchdog_clock.h); `tick_lateness`: how late a timer tick runs (0 on a sample).
   /// An input's freshness discounts the larger of it and stallSince() the input's mark (freshWithin()).
   virtual void complete(core::ControlInput* /*in*/, double /*now*/, double /*tick_lateness*/) {}
-  /// Every callback of the controller calls this at `now` (guard clock); the value is the input's mark.
+  /// Every callback of the controller calls this at `now` (watchdog clock); the value is the input's mark.
   /// (An input may arrive before the watchdog exists: the derived class subscribes before start(), and a lazy
   /// controller has none until its first subscriber; no stall can have happened before it.)
   double markCallback(double now) { return stall_ ? stall_->onCallback(now) : 0.0; }
@@ -119,7 +119,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     std::string control_thread;
     pnh.param<std::string>("control_thread", control_thread, kSharedControlThread);
     control_ = controlThread(control_thread, "fw_" + shortName());
-    control_nh_ = control_->handle(nh);
+    control_nh_ = control_->nodeHandle(nh);
     if (lazy()) {
       // the connection callbacks run on this nodelet's queue (the samples and the ticks on the control thread)
       ros::SubscriberStatusCallback changed = [this](const ros::SingleSubscriberPublisher&) { updateActive(); };
@@ -213,7 +213,7 @@ class ControllerNodelet : public nodelet::Nodelet {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     if (!active_) return;
     handle_ = msg;
-    const double now = guardNow();
+    const double now = watchdogNow();
     handle_received_ = now;
     handle_mark_ = markCallback(now);
     if (scheduler_->onSample(now)) step(now);
@@ -224,12 +224,12 @@ class ControllerNodelet : public nodelet::Nodelet {
   void tick(double lateness) {
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     if (!active_) return;
-    const double now = guardNow();
+    const double now = watchdogNow();
     markCallback(now);
     if (scheduler_->onTimer(now)) step(now, lateness);
   }
 
-  // A handle sample is fresh within handle_timeout of its arrival, on the guard clock, so neither a wall-clock
+  // A handle sample is fresh within handle_timeout of its arrival, on the watchdog clock, so neither a wall-clock
   // step nor a gap longer than that makes old input count; a negative age (the clock went back under a
   // simulated clock) is no fresher. A stall of this process is not the sensor's fault: after one, the tick and
   // the queued samples race, so the age does not count how long this controller did not run since the sample
@@ -311,7 +311,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   double handle_mark_{0.0};  // the stall total when the handle sample arrived
   ros::Publisher cmd_pub_, state_pub_;
   ros::Subscriber handle_sub_;
-  GuardTimer timer_;
+  WatchdogTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::SteadyTimer diag_timer_;
   ros::SteadyTime last_diag_;

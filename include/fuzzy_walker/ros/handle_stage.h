@@ -1,11 +1,11 @@
 #pragma once
 // The handle quantities from the raw wrench (core::HandleModel: tare, walker frame, push, vertical load, yaw and
 // grip torque, contact), wired to ROS once for the two places they run:
-// - the FtInput nodelet, on ft/raw from any F/T source;
+// - the HandleStage nodelet, on ft/raw from any F/T source;
 // - the FtDriver's receive thread (~handle_stage true), where the Axia80's records go in straight from the
 //   socket, without a 1 kHz hop through a callback queue.
-// Either way the stage is named ft_input: its parameters, its dynamic_reconfigure server (HandleConfig) and
-// ft/tare live under <ns>/ft_input, so profiles, tools and rqt_reconfigure find it in one place.
+// Either way the stage is named handle_stage: its parameters, its dynamic_reconfigure server (HandleConfig) and
+// ft/tare live under <ns>/handle_stage, so profiles, tools and rqt_reconfigure find it in one place.
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <ros/ros.h>
@@ -27,7 +27,7 @@ namespace fuzzy_walker {
 
 class HandleStage {
  public:
-  /// nh: the graph's namespace (ft/handle, ft/wrench, ft/tare); pnh: the stage's own (<ns>/ft_input). False, with
+  /// nh: the graph's namespace (ft/handle, ft/wrench, ft/tare); pnh: the stage's own (<ns>/handle_stage). False, with
   /// the reason, on an absurd parameter or a missing working side: the caller does not start, so no handle input
   /// exists and the controllers command zero.
   bool init(ros::NodeHandle& nh, ros::NodeHandle& pnh, std::string* why);
@@ -62,7 +62,7 @@ class HandleStage {
   bool have_geometry_{false};
   core::TareLimits tare_limits_;
   bool tared_{false};        // a host tare holds for this stream
-  double stream_gap_{0.5};   // [s, guard clock] a gap between samples this long is a new stream
+  double stream_gap_{0.5};   // [s, watchdog clock] a gap between samples this long is a new stream
   double last_arrival_{-1.0};
   core::ContactParams ceiling_;
   boost::recursive_mutex mutex_;

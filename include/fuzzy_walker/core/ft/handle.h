@@ -2,7 +2,7 @@
 // From the raw wrench of the F/T sensor under the handles to what the controllers and the safety supervisor use,
 // one sample at a time: the tare, the rotation into the walker frame, the push, the vertical load, the yaw torque
 // the sensor sees, the torque the working hand itself applies at its grip, and the contact state. ROS-free;
-// FtInput (and the F/T driver's thread) run one of these per sample.
+// HandleStage (and the F/T driver's thread) run one of these per sample.
 #include <Eigen/Core>
 #include <string>
 

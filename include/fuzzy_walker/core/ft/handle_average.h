@@ -1,6 +1,6 @@
 #pragma once
 // Anti-aliasing decimation of the handle quantities, so ft/handle can go out at a rate of its own below the
-// sensor's (FtInput ~handle_rate). The controllers step at 50 Hz on the newest ft/handle sample: fed every
+// sensor's (HandleStage ~handle_rate). The controllers step at 50 Hz on the newest ft/handle sample: fed every
 // sample of a 1-8 kHz stream they point-sample it, and whatever the handle carries above 25 Hz (the frame's and
 // the wheels' vibration, the sensor's noise) aliases into the steering band. Fed the mean of the samples since
 // the previous output, they see a boxcar-filtered signal instead, at a fraction of the messages. ROS-free.

@@ -16,7 +16,7 @@
 
 namespace fuzzy_walker {
 
-class KeypointInputNodelet : public nodelet::Nodelet {
+class SkeletonFilterNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -28,7 +28,7 @@ class KeypointInputNodelet : public nodelet::Nodelet {
     pnh.param("max_jump", max_jump, 0.25);
     pnh.param("reacquire", reacquire, 5);
     if (!(max_jump > 0.0) || reacquire < 1 || !(min_confidence_ >= 0.0 && min_confidence_ <= 1.0)) {
-      NODELET_FATAL("keypoint_input: max_jump > 0 m, reacquire >= 1, min_confidence in [0, 1]; not starting");
+      NODELET_FATAL("skeleton_filter: max_jump > 0 m, reacquire >= 1, min_confidence in [0, 1]; not starting");
       return;
     }
     plausibility_.setLimits(max_jump, reacquire);
@@ -36,7 +36,7 @@ class KeypointInputNodelet : public nodelet::Nodelet {
     // on this nodelet's own queue: a dedicated listener thread polls its queue every 10 ms, even with no tf
     tf_listener_ = std::make_shared<tf2_ros::TransformListener>(*tf_buffer_, getNodeHandle(), false);
     pub_ = nh.advertise<Skeleton>("body/skeleton", 5);
-    sub_ = nh.subscribe("body/skeleton_raw", 5, &KeypointInputNodelet::skeletonCb, this, ros::TransportHints().tcpNoDelay());
+    sub_ = nh.subscribe("body/skeleton_raw", 5, &SkeletonFilterNodelet::skeletonCb, this, ros::TransportHints().tcpNoDelay());
   }
 
   bool usable(const Keypoint3D& k) const {
@@ -57,7 +57,7 @@ class KeypointInputNodelet : public nodelet::Nodelet {
         try {
           t = tf_buffer_->lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0));
         } catch (const tf2::TransformException& e) {
-          NODELET_WARN_THROTTLE(1.0, "keypoint_input: no transform %s <- %s (%s); skeleton dropped", base_frame_.c_str(),
+          NODELET_WARN_THROTTLE(1.0, "skeleton_filter: no transform %s <- %s (%s); skeleton dropped", base_frame_.c_str(),
                                 msg->header.frame_id.c_str(), e.what());
           return;
         }
@@ -89,4 +89,4 @@ class KeypointInputNodelet : public nodelet::Nodelet {
 
 }  // namespace fuzzy_walker
 
-PLUGINLIB_EXPORT_CLASS(fuzzy_walker::KeypointInputNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(fuzzy_walker::SkeletonFilterNodelet, nodelet::Nodelet)

@@ -1,5 +1,5 @@
 <launch>
-  <!-- The handle stage (ft_input): the FtInput nodelet on ft/raw, or, with in_driver, only its parameters, for
+  <!-- The handle stage (handle_stage): the HandleStage nodelet on ft/raw, or, with in_driver, only its parameters, for
        FtDriver ~handle_stage, which runs the stage in its receive thread under the same name. -->
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
@@ -9,9 +9,9 @@
   <arg name="torque_axis" default="z" doc="walker-frame axis of the steering torque: x, y or z"/>
   <arg name="torque_sign" default="1.0" doc="+1 or -1 (positive must mean counter-clockwise)"/>
   <arg name="handle_rate" default="0" doc="[Hz] ft/handle rate: 0 every sample, or 30-2000 as the mean of the samples in between"/>
-  <arg name="in_driver" default="false" doc="true: FtDriver runs the stage (~handle_stage); no FtInput nodelet"/>
-  <node unless="$(arg in_driver)" pkg="nodelet" type="nodelet" name="ft_input" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FtInput' + ('' if standalone else ' ' + manager))" output="screen"/>
-  <group ns="ft_input">  <!-- the stage's parameters, wherever it runs -->
+  <arg name="in_driver" default="false" doc="true: FtDriver runs the stage (~handle_stage); no HandleStage nodelet"/>
+  <node unless="$(arg in_driver)" pkg="nodelet" type="nodelet" name="handle_stage" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/HandleStage' + ('' if standalone else ' ' + manager))" output="screen"/>
+  <group ns="handle_stage">  <!-- the stage's parameters, wherever it runs -->
     <param name="base_frame" value="$(arg base_frame)"/>
     <param name="force_axis" value="$(arg force_axis)"/>
     <param name="force_sign" value="$(arg force_sign)"/>

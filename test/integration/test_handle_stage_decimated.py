@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""FtInput ~handle_rate 100 on a 1 kHz stream: ft/handle comes once per 10 ms of sample stamps, as the mean of the
+"""HandleStage ~handle_rate 100 on a 1 kHz stream: ft/handle comes once per 10 ms of sample stamps, as the mean of the
 samples in between (a torque alternating +-1 N m about 0.5 at every sample averages to 0.5; every sample would
 give 1.5 and -0.5), stamped with the newest of them; ft/wrench, once subscribed, still carries every sample."""
 import sys
@@ -63,5 +63,5 @@ class Decimated(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("test_ft_input_decimated")
-    rostest.rosrun("fuzzy_walker", "ft_input_decimated", Decimated, sys.argv)
+    rospy.init_node("test_handle_stage_decimated")
+    rostest.rosrun("fuzzy_walker", "handle_stage_decimated", Decimated, sys.argv)

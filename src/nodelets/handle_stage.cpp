@@ -11,15 +11,15 @@
 
 namespace fuzzy_walker {
 
-class FtInputNodelet : public nodelet::Nodelet {
+class HandleStageNodelet : public nodelet::Nodelet {
  private:
   void onInit() override {
     std::string why;
     if (!stage_.init(getNodeHandle(), getPrivateNodeHandle(), &why)) {
-      NODELET_FATAL("ft_input: %s; not starting (no handle input, so the controllers command zero)", why.c_str());
+      NODELET_FATAL("handle_stage: %s; not starting (no handle input, so the controllers command zero)", why.c_str());
       return;
     }
-    sub_ = getNodeHandle().subscribe("ft/raw", 50, &FtInputNodelet::wrenchCb, this, ros::TransportHints().tcpNoDelay());
+    sub_ = getNodeHandle().subscribe("ft/raw", 50, &HandleStageNodelet::wrenchCb, this, ros::TransportHints().tcpNoDelay());
   }
 
   void wrenchCb(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
@@ -34,4 +34,4 @@ class FtInputNodelet : public nodelet::Nodelet {
 
 }  // namespace fuzzy_walker
 
-PLUGINLIB_EXPORT_CLASS(fuzzy_walker::FtInputNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(fuzzy_walker::HandleStageNodelet, nodelet::Nodelet)

@@ -16,9 +16,9 @@ inline double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-inline double guardNow() { return ros::Time::isSimTime() ? ros::Time::now().toSec() : steadySeconds(); }
+inline double watchdogNow() { return ros::Time::isSimTime() ? ros::Time::now().toSec() : steadySeconds(); }
 
-/// Whether an input received at `received` is fresh at `now` (both on the guard clock): no older than `timeout`,
+/// Whether an input received at `received` is fresh at `now` (both on the watchdog clock): no older than `timeout`,
 /// not counting `lateness`, the time the judging callback ran behind its schedule (a stall of this process is
 /// not the input's fault: after it, the input's queued messages and the late tick race). An input from "after
 /// now" (the clock went back) is not fresh.
@@ -27,14 +27,14 @@ inline bool freshWithin(double now, double received, double lateness, double tim
   return age >= 0.0 && std::max(0.0, age - std::max(0.0, lateness)) <= timeout;
 }
 
-/// A periodic watchdog timer on the guard clock: a ros::SteadyTimer on the walker, a ros::Timer under a simulated
+/// A periodic watchdog timer on the watchdog clock: a ros::SteadyTimer on the walker, a ros::Timer under a simulated
 /// clock (which then ticks at the simulated rate). The callback gets how late it runs [s, >= 0].
-class GuardTimer {
+class WatchdogTimer {
  public:
-  GuardTimer() = default;
-  GuardTimer(const GuardTimer&) = delete;
-  GuardTimer& operator=(const GuardTimer&) = delete;
-  ~GuardTimer() { stop(); }  // the thread it ticks on outlives it (declared before it in the nodelets)
+  WatchdogTimer() = default;
+  WatchdogTimer(const WatchdogTimer&) = delete;
+  WatchdogTimer& operator=(const WatchdogTimer&) = delete;
+  ~WatchdogTimer() { stop(); }  // the thread it ticks on outlives it (declared before it in the nodelets)
   template <class Callback>
   void start(ros::NodeHandle& nh, double period, Callback cb) {
     if (ros::Time::isSimTime()) {
@@ -53,14 +53,14 @@ class GuardTimer {
   template <class Callback>
   void start(CallbackThread& thread, const ros::NodeHandle& nh, double period, Callback cb) {
     if (ros::Time::isSimTime()) {
-      ros::NodeHandle on_thread = thread.handle(nh);
+      ros::NodeHandle on_thread = thread.nodeHandle(nh);
       start(on_thread, period, cb);
     } else {
-      stop();  // one tick per GuardTimer, also when it is started again
+      stop();  // one tick per WatchdogTimer, also when it is started again
       thread_ = &thread;
       // the nodelets check their rates first; a period refused here would leave no watchdog, so say so
       tick_ = thread.addPeriodic(period, cb);
-      if (!tick_) ROS_FATAL("GuardTimer: period %g s refused: no watchdog tick", period);
+      if (!tick_) ROS_FATAL("WatchdogTimer: period %g s refused: no watchdog tick", period);
     }
   }
   /// The next tick in `delay` [s] from now, then every `delay` until the next rearm (a tick that sets its own
