@@ -21,19 +21,10 @@
   <arg name="standalone" default="false"/>
   <arg name="safety_ceiling" default="" doc="as walker.launch's: a YAML capping what reconfigure may loosen"/>
 
-  <include file="$(find fuzzy_walker)/launch/walker.launch">
-    <arg name="walker" value="$(arg walker)"/>
-    <arg name="profile" value="$(arg profile)"/>
-    <arg name="side" value="$(arg side)"/>
-    <arg name="controller" value="$(arg controller)"/>
-    <arg name="ft_source" value="external"/>
-    <arg name="camera" value="external"/>
-    <arg name="base_interface" value="inproc"/>
-    <arg name="rviz" value="$(arg rviz)"/>
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="standalone" value="$(arg standalone)"/>
-    <arg name="safety_ceiling" value="$(arg safety_ceiling)"/>
-  </include>
+  <arg name="ft_source" value="external"/>
+  <arg name="camera" value="external"/>
+  <arg name="base_interface" value="inproc"/>
+  <include file="$(find fuzzy_walker)/launch/walker.launch" pass_all_args="true"/>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase $(arg manager)"/>
   <node pkg="fuzzy_walker" type="synthetic_inputs" name="synthetic_inputs" output="screen">
     <param name="scenario" value="$(arg scenario)"/>

@@ -12,7 +12,7 @@
   <arg name="realtime_priority" default="0" doc="SCHED_FIFO priority (1-99) of the receive thread; 0: normal scheduling"/>
   <arg name="handle_stage" default="false" doc="true: the handle quantities (ft/handle, parameters under handle_stage) in the receive thread, ft/raw only while subscribed"/>
   <arg name="coalesce" default="true" doc="with handle_stage: sleep between reads until just before the sample that closes the next ft/handle window (about four reads a window, not one per datagram)"/>
-  <node pkg="nodelet" type="nodelet" name="ft_driver" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FtDriver' + ('' if standalone else ' ' + manager))" output="screen">
+  <group ns="ft_driver">
     <param name="address" value="$(arg address)"/>
     <param name="port" value="$(arg port)"/>
     <param name="calibration_url" value="$(arg calibration_url)"/>
@@ -23,5 +23,11 @@
     <param name="realtime_priority" value="$(arg realtime_priority)"/>
     <param name="handle_stage" value="$(arg handle_stage)"/>
     <param name="coalesce" value="$(arg coalesce)"/>
-  </node>
+  </group>
+  <include file="$(find fuzzy_walker)/launch/include/nodelet.launch">
+    <arg name="name" value="ft_driver"/>
+    <arg name="type" value="fuzzy_walker/FtDriver"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
+  </include>
 </launch>

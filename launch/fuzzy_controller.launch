@@ -9,10 +9,16 @@
   <arg name="profile" default="$(find fuzzy_walker)/config/users/user$(arg user).yaml" doc="or any profile YAML"/>
   <arg name="controller" default="fuzzy" doc="steering law at start: fuzzy or admittance (switchable live)"/>
   <arg name="control_thread" default="fw_control" doc="the thread its control callbacks run on (~control_thread): nodelets in one manager with the same name share it, so a command goes on without a thread wake-up; empty: a thread of its own"/>
-  <node pkg="nodelet" type="nodelet" name="fuzzy_controller" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/FuzzyController' + ('' if standalone else ' ' + manager))" output="screen">
+  <group ns="fuzzy_controller">
     <param name="control_thread" value="$(arg control_thread)"/>
     <rosparam command="load" file="$(arg profile)"/>
     <param name="controller" value="$(arg controller)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
-  </node>
+  </group>
+  <include file="$(find fuzzy_walker)/launch/include/nodelet.launch">
+    <arg name="name" value="fuzzy_controller"/>
+    <arg name="type" value="fuzzy_walker/FuzzyController"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
+  </include>
 </launch>

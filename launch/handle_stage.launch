@@ -10,7 +10,12 @@
   <arg name="torque_sign" default="1.0" doc="+1 or -1 (positive must mean counter-clockwise)"/>
   <arg name="handle_rate" default="0" doc="[Hz] ft/handle rate: 0 every sample, or 30-2000 as the mean of the samples in between"/>
   <arg name="in_driver" default="false" doc="true: FtDriver runs the stage (~handle_stage); no HandleStage nodelet"/>
-  <node unless="$(arg in_driver)" pkg="nodelet" type="nodelet" name="handle_stage" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/HandleStage' + ('' if standalone else ' ' + manager))" output="screen"/>
+  <include unless="$(arg in_driver)" file="$(find fuzzy_walker)/launch/include/nodelet.launch">
+    <arg name="name" value="handle_stage"/>
+    <arg name="type" value="fuzzy_walker/HandleStage"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
+  </include>
   <group ns="handle_stage">  <!-- the stage's parameters, wherever it runs -->
     <param name="base_frame" value="$(arg base_frame)"/>
     <param name="force_axis" value="$(arg force_axis)"/>

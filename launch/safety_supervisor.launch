@@ -6,10 +6,16 @@
   <arg name="ceiling" default="" doc="YAML of Safety.cfg keys: how far reconfigure may loosen each limit (empty: the launch values are the ceiling)"/>
   <arg name="base_link" default="" doc="the base link arming expects on base/interface (socketcan:can0, inproc:ranger, unix:ranger); empty: not checked"/>
   <arg name="control_thread" default="fw_control" doc="the thread its control callbacks run on (~control_thread): nodelets in one manager with the same name share it, so a command goes on without a thread wake-up; empty: a thread of its own"/>
-  <node pkg="nodelet" type="nodelet" name="safety_supervisor" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/SafetySupervisor' + ('' if standalone else ' ' + manager))" output="screen">
+  <group ns="safety_supervisor">
     <param name="control_thread" value="$(arg control_thread)"/>
     <param name="require_base" value="$(arg require_base)"/>
     <param name="base_link" value="$(arg base_link)"/>
     <rosparam if="$(eval ceiling != '')" command="load" file="$(arg ceiling)" ns="ceiling"/>
-  </node>
+  </group>
+  <include file="$(find fuzzy_walker)/launch/include/nodelet.launch">
+    <arg name="name" value="safety_supervisor"/>
+    <arg name="type" value="fuzzy_walker/SafetySupervisor"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
+  </include>
 </launch>

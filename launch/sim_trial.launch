@@ -35,15 +35,12 @@
     <param name="port" value="$(arg rdt_port)"/>
     <param name="http_port" value="$(arg http_port)"/>
   </node>
-  <include file="$(find fuzzy_walker)/launch/walker.launch">
-    <arg name="camera" value="external"/>
-    <arg name="ft_address" value="127.0.0.1"/>
-    <arg name="ft_port" value="$(arg rdt_port)"/>
-    <arg name="ft_calibration_url" value="http://127.0.0.1:$(arg http_port)/netftcalapi.xml"/>
-    <arg name="base_interface" value="inproc"/>
-    <arg name="controller" value="$(arg controller)"/>
-    <arg name="rviz" value="$(arg rviz)"/>
-    <arg name="sim_clock" value="true"/>
-  </include>
+  <arg name="camera" value="external"/>
+  <arg name="ft_address" value="127.0.0.1"/>
+  <arg name="ft_port" value="$(arg rdt_port)"/>
+  <arg name="ft_calibration_url" value="http://127.0.0.1:$(arg http_port)/netftcalapi.xml"/>
+  <arg name="base_interface" value="inproc"/>
+  <arg name="sim_clock" value="true"/>
+  <include file="$(find fuzzy_walker)/launch/walker.launch" pass_all_args="true"/>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
 </launch>

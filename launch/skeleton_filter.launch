@@ -3,7 +3,13 @@
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
   <arg name="base_frame" default="base_link"/>
-  <node pkg="nodelet" type="nodelet" name="skeleton_filter" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/SkeletonFilter' + ('' if standalone else ' ' + manager))" output="screen">
+  <group ns="skeleton_filter">
     <param name="base_frame" value="$(arg base_frame)"/>
-  </node>
+  </group>
+  <include file="$(find fuzzy_walker)/launch/include/nodelet.launch">
+    <arg name="name" value="skeleton_filter"/>
+    <arg name="type" value="fuzzy_walker/SkeletonFilter"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
+  </include>
 </launch>

@@ -3,7 +3,13 @@
   <arg name="manager" default="walker_manager" doc="name of the nodelet manager to load into"/>
   <arg name="standalone" default="false" doc="true: run in a process of its own (nodelet standalone) instead of in the manager"/>
   <arg name="base_frame" default="base_link"/>
-  <node pkg="nodelet" type="nodelet" name="walker_viz" args="$(eval ('standalone ' if standalone else 'load ') + 'fuzzy_walker/WalkerViz' + ('' if standalone else ' ' + manager))" output="screen">
+  <group ns="walker_viz">
     <param name="base_frame" value="$(arg base_frame)"/>
-  </node>
+  </group>
+  <include file="$(find fuzzy_walker)/launch/include/nodelet.launch">
+    <arg name="name" value="walker_viz"/>
+    <arg name="type" value="fuzzy_walker/WalkerViz"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone" value="$(arg standalone)"/>
+  </include>
 </launch>

@@ -19,20 +19,15 @@
     <param name="port" value="$(arg rdt_port)"/>
     <param name="http_port" value="$(arg http_port)"/>
   </node>
-  <include file="$(find fuzzy_walker)/launch/walker.launch">
-    <arg name="profile" value="$(arg profile)"/>
-    <arg name="camera" value="$(arg camera)"/>
-    <arg name="camera_image" value="camera/image"/>
-    <arg name="camera_depth" value="camera/depth"/>
-    <arg name="camera_info" value="camera/camera_info"/>
-    <arg name="zed_wrapper" value="false"/>
-    <arg name="ft_address" value="127.0.0.1"/>
-    <arg name="ft_port" value="$(arg rdt_port)"/>
-    <arg name="ft_calibration_url" value="http://127.0.0.1:$(arg http_port)/netftcalapi.xml"/>
-    <arg name="base_interface" value="inproc"/>
-    <arg name="realtime_priority" value="$(arg realtime_priority)"/>
-    <arg name="manager_launch_prefix" value="$(arg manager_launch_prefix)"/>
-  </include>
+  <arg name="camera_image" value="camera/image"/>
+  <arg name="camera_depth" value="camera/depth"/>
+  <arg name="camera_info" value="camera/camera_info"/>
+  <arg name="zed_wrapper" value="false"/>
+  <arg name="ft_address" value="127.0.0.1"/>
+  <arg name="ft_port" value="$(arg rdt_port)"/>
+  <arg name="ft_calibration_url" value="http://127.0.0.1:$(arg http_port)/netftcalapi.xml"/>
+  <arg name="base_interface" value="inproc"/>
+  <include file="$(find fuzzy_walker)/launch/walker.launch" pass_all_args="true"/>
   <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
   <node if="$(eval camera == 'zed')" pkg="fuzzy_walker" type="zed_objects_publisher.py" name="zed_objects_publisher"/>
 </launch>
