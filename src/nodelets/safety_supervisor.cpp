@@ -72,7 +72,7 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     state_pub_ = nh.advertise<SafetyState>("safety/state", 10, true);
     server_ = std::make_shared<dynamic_reconfigure::Server<SafetyConfig>>(config_mutex_, pnh);
     server_->setCallback([this](SafetyConfig& c, uint32_t) { reconfigure(c); });
-    // The commands, the handle samples (in their order, as before) and the watchdog tick run on the control
+    // The commands, the handle samples (in the order they came) and the watchdog tick run on the control
     // thread (~control_thread, callback_thread.h): in one manager the controllers' too, so a command runs here
     // as soon as the controller's step that published it returns; for an empty name a thread of the
     // supervisor's own. The health, vision and e-stop inputs stay on the nodelet's queue. Every callback takes

@@ -156,8 +156,8 @@ class SimFtSensor {
       }
       if (!streaming || refused_ || std::chrono::steady_clock::now() < allowed_from_) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
-        // a sensor that is not sending has no samples to catch up on: the schedule starts when it sends again
-        // (it used to send the held-off first second in one burst)
+        // a sensor that is not sending has no samples to catch up on: the schedule starts when it sends again,
+        // not with a burst of the time it held off
         clock_gettime(CLOCK_MONOTONIC, &next);
         if (sample_wrenches_) {
           std::lock_guard<std::mutex> lock(mutex_);

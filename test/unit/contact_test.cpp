@@ -131,7 +131,7 @@ TEST(Contact, BunchedStampsDoNotMakeASmallStepSteep) {
 }
 
 // A fall onto the handle is no firmer grip: the load counts only up to max_lean, so the effort of a body lying on
-// the bar is that of a lean, and a hand that slips off during the fall (its push gone) is doubted as before.
+// the bar is that of a lean, and a hand that slips off during the fall (its push gone) is doubted by the fall.
 TEST(Contact, AFallOntoTheHandleIsNoFirmerGrip) {
   ContactDetector c;
   double t = holdFor(c, 0.0, 0.5, 16.0, 15.0);

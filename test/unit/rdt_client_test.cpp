@@ -185,7 +185,7 @@ TEST(SampleClock, FollowsAReceiveClockThatIsSet) {
 // delay was learnt): a loaded run of ft_driver_handle.test saw stamps 0.1-0.23 s after their receipt for
 // seconds. The backlog is stamped on the sensor's clock, before its receipt, and the stamps stay on it after.
 TEST(SampleClock, ABacklogAfterADescheduledReceiveThreadIsNotAClockStep) {
-  for (bool can_stall : {false}) {  // the wall clock: a simulated one keeps the old estimate
+  for (bool can_stall : {false}) {  // the wall clock: a simulated one follows a larger delay slowly (above)
     rdt::SampleClock clock(1000.0, can_stall);
     uint32_t k = 0;
     double last = -1.0;
@@ -315,11 +315,11 @@ TEST(SampleClock, LearningTheDelayNeverBunchesTheStamps) {
 
 // A loaded host descheduling the receive thread: every 0.4 s the records of 150 ms arrive in one late batch
 // (the last of it promptly), between them 2 ms late (+ up to 1 ms of jitter). No stamp may come after its
-// record's receipt: a sample stamped later than it arrived makes the data look fresher than it is. The offset used
-// to rise by 0.1 % of each late record's excess, about 11 ms a batch, so the prompt records after it were stamped
-// ahead of their receipt (a CI run saw 14 ms).
+// record's receipt: a sample stamped later than it arrived makes the data look fresher than it is. An offset that
+// rose by 0.1 % of each late record's excess would gain about 11 ms a batch, and stamp the prompt records after it
+// ahead of their receipt.
 TEST(SampleClock, LateBatchesNeverPutAStampAfterItsReceipt) {
-  for (bool can_stall : {false}) {  // the wall clock: a simulated one keeps the old estimate
+  for (bool can_stall : {false}) {  // the wall clock: a simulated one follows a larger delay slowly (above)
     rdt::SampleClock clock(1000.0, can_stall);
     uint32_t k = 0;
     double last = -1.0;
@@ -349,7 +349,7 @@ TEST(SampleClock, LateBatchesNeverPutAStampAfterItsReceipt) {
 // every record has kept it for half a second, the stamps follow it at no more than 5 % above the sensor's rate,
 // and sit on the sensor's clock + the new delay within ten seconds.
 TEST(SampleClock, APersistentLargerDelayIsFollowed) {
-  for (bool can_stall : {false}) {  // the wall clock: a simulated one keeps the old estimate
+  for (bool can_stall : {false}) {  // the wall clock: a simulated one follows a larger delay slowly (above)
     rdt::SampleClock clock(1000.0, can_stall);
     uint32_t k = 0;
     double last = -1.0;

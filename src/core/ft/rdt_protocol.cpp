@@ -230,7 +230,7 @@ double SampleClock::stamp(uint32_t ft_sequence, double received) {
     const double max_step = share * std::max(0.0, sensor_time - last_sensor_);
     offset_ = std::max(offset, offset_ - max_step);
   } else if (can_stall_) {
-    // on a simulated clock as before: a larger delay slowly (a late packet is not a slower clock)
+    // on a simulated clock: a larger delay followed slowly (a late packet is not a slower clock)
     restartWindow();
     offset_ += 0.001 * (offset - offset_);
   } else if (rising_) {
