@@ -73,3 +73,39 @@ def test_the_readme_points_to_the_api_and_stays_short():
     readme = open(os.path.join(ROOT, "README.md")).read()
     assert "doc/ros_api.md" in readme
     assert len(readme.splitlines()) <= 200, "README.md has %d lines (at most 200)" % len(readme.splitlines())
+
+
+CFG_OF_NODE = {"safety_supervisor": "Safety", "fuzzy_controller": "FuzzyController",
+               "admittance_controller": "Admittance", "abduction_estimator": "Abduction", "handle_stage": "Handle"}
+
+
+@pytest.mark.parametrize("launch", ["walker.launch camera:=zed zed_wrapper:=false", "walker.launch camera:=rgbd", "walker.launch camera:=none",
+                                    "demo.launch", "sim_trial.launch"])
+def test_every_cfg_value_a_launch_file_sets_is_in_the_cfgs_range(launch):
+    """A launch file that sets a dynamic parameter sets a value its cfg accepts (roslaunch's own resolution of the
+    files, --dump-params)."""
+    import shutil
+    import importlib
+    import yaml
+    if shutil.which("roslaunch") is None or not os.environ.get("ROS_PACKAGE_PATH"):
+        pytest.skip("needs the built workspace sourced (scripts/run_tests.sh does this)")
+    r = subprocess.run(["roslaunch", "--dump-params", "fuzzy_walker"] + launch.split(), capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    params = yaml.safe_load(r.stdout)
+    assert isinstance(params, dict), "roslaunch --dump-params %s gave no parameters: %s" % (launch, r.stderr[-2000:])
+    checked = 0
+    for key, value in params.items():
+        parts = key.strip("/").split("/")
+        if len(parts) != 2 or parts[0] not in CFG_OF_NODE:
+            continue
+        desc = importlib.import_module("fuzzy_walker.cfg.%sConfig" % CFG_OF_NODE[parts[0]]).config_description
+        rows = {p["name"]: p for p in desc["parameters"] + [q for g in desc["groups"] for q in g["parameters"]]}
+        if parts[1] not in rows:
+            continue  # a static parameter (doc/ros_api.md lists those)
+        p = rows[parts[1]]
+        checked += 1
+        if p["type"] in ("double", "int"):
+            assert p["min"] <= float(value) <= p["max"], "%s: %s = %s outside %s's [%s, %s]" % (
+                launch, key, value, CFG_OF_NODE[parts[0]], p["min"], p["max"])
+    assert checked > 0 or launch != "sim_trial.launch", "sim_trial.launch sets the supervisor's timeouts"

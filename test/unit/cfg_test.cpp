@@ -9,6 +9,7 @@
 
 #include "fuzzy_walker/AdmittanceConfig.h"
 #include "fuzzy_walker/FuzzyControllerConfig.h"
+#include "fuzzy_walker/HandleConfig.h"
 #include "fuzzy_walker/SafetyConfig.h"
 #include "fuzzy_walker/core/control/admittance_law.h"
 #include "fuzzy_walker/core/control/fuzzy_law.h"
@@ -245,4 +246,63 @@ TEST(SafetyCfg, RangesAreExactlyTheCoresSafeRanges) {
       EXPECT_FALSE(core::validate(safetyParams(beyond)).empty()) << n << " just outside its cfg range is accepted by the core";
     }
   }
+}
+
+// One default per parameter: the core structs' defaults (what a test or a tool gets without a cfg) are the cfg's.
+TEST(Defaults, TheCoreStructsDefaultsAreTheCfgFiles) {
+  const core::SafetyParams core_safety, cfg_safety = safetyParams(SafetyConfig::__getDefault__());
+  EXPECT_DOUBLE_EQ(core_safety.deadman_force, cfg_safety.deadman_force);
+  EXPECT_DOUBLE_EQ(core_safety.deadman_hold, cfg_safety.deadman_hold);
+  EXPECT_DOUBLE_EQ(core_safety.ft_timeout, cfg_safety.ft_timeout);
+  EXPECT_DOUBLE_EQ(core_safety.vision_timeout, cfg_safety.vision_timeout);
+  EXPECT_DOUBLE_EQ(core_safety.base_timeout, cfg_safety.base_timeout);
+  EXPECT_DOUBLE_EQ(core_safety.max_linear, cfg_safety.max_linear);
+  EXPECT_DOUBLE_EQ(core_safety.max_reverse, cfg_safety.max_reverse);
+  EXPECT_NEAR(core_safety.max_angular, cfg_safety.max_angular, 1e-12);
+  EXPECT_DOUBLE_EQ(core_safety.degraded_max_linear, cfg_safety.degraded_max_linear);
+  EXPECT_DOUBLE_EQ(core_safety.linear_accel, cfg_safety.linear_accel);
+  EXPECT_DOUBLE_EQ(core_safety.linear_decel, cfg_safety.linear_decel);
+  EXPECT_DOUBLE_EQ(core_safety.linear_jerk, cfg_safety.linear_jerk);
+  EXPECT_NEAR(core_safety.angular_accel, cfg_safety.angular_accel, 1e-12);
+  EXPECT_DOUBLE_EQ(core_safety.fault_linear_decel, cfg_safety.fault_linear_decel);
+  EXPECT_NEAR(core_safety.fault_angular_decel, cfg_safety.fault_angular_decel, 1e-12);
+  EXPECT_DOUBLE_EQ(core_safety.max_push, cfg_safety.max_push);
+  EXPECT_DOUBLE_EQ(core_safety.max_load, cfg_safety.max_load);
+  EXPECT_DOUBLE_EQ(core_safety.max_load_rate, cfg_safety.max_load_rate);
+
+  const HandleConfig h = HandleConfig::__getDefault__();
+  const core::ContactParams c;
+  EXPECT_DOUBLE_EQ(c.load_weight, h.contact_load_weight);
+  EXPECT_DOUBLE_EQ(c.max_lean, h.contact_max_lean);
+  EXPECT_DOUBLE_EQ(c.hold_effort, h.contact_hold_effort);
+  EXPECT_DOUBLE_EQ(c.doubt_effort, h.contact_doubt_effort);
+  EXPECT_DOUBLE_EQ(c.drop_rate, h.contact_drop_rate);
+  EXPECT_DOUBLE_EQ(c.rate_window, h.contact_rate_window);
+  EXPECT_DOUBLE_EQ(c.release_time, h.contact_release_time);
+  EXPECT_DOUBLE_EQ(c.hold_time, h.contact_hold_time);
+
+  for (const auto& both : {std::make_pair(std::string("FuzzyController"), true), std::make_pair(std::string("Admittance"), false)}) {
+    core::WalkerControllerParams from_cfg;
+    std::string why;
+    const bool ok = both.second
+                        ? core::readWalkerControllerParams(ConfigParams<FuzzyControllerConfig>(FuzzyControllerConfig::__getDefault__()), &from_cfg, &why)
+                        : core::readWalkerControllerParams(ConfigParams<AdmittanceConfig>(AdmittanceConfig::__getDefault__()), &from_cfg, &why);
+    ASSERT_TRUE(ok) << both.first << ": " << why;
+    const core::WalkerControllerParams core_wc;
+    EXPECT_DOUBLE_EQ(core_wc.linear.mass, from_cfg.linear.mass) << both.first;
+    EXPECT_DOUBLE_EQ(core_wc.linear.damping, from_cfg.linear.damping) << both.first;
+    EXPECT_DOUBLE_EQ(core_wc.linear.stiffness, from_cfg.linear.stiffness) << both.first;
+    EXPECT_EQ(core_wc.torque_window, from_cfg.torque_window) << both.first;
+    EXPECT_DOUBLE_EQ(core_wc.max_linear, from_cfg.max_linear) << both.first;
+    EXPECT_DOUBLE_EQ(core_wc.max_reverse, from_cfg.max_reverse) << both.first;
+    EXPECT_NEAR(core_wc.max_angular, from_cfg.max_angular, 1e-12) << both.first;
+    EXPECT_EQ(core_wc.torque_source, from_cfg.torque_source) << both.first;
+  }
+  core::AdmittanceLaw cfg_law;
+  std::string why;
+  ASSERT_TRUE(cfg_law.configure(ConfigParams<AdmittanceConfig>(AdmittanceConfig::__getDefault__()), &why)) << why;
+  const core::AdmittanceLaw core_law;
+  EXPECT_DOUBLE_EQ(core_law.params().mass, cfg_law.params().mass);
+  EXPECT_DOUBLE_EQ(core_law.params().damping, cfg_law.params().damping);
+  EXPECT_DOUBLE_EQ(core_law.params().stiffness, cfg_law.params().stiffness);
 }
