@@ -1,5 +1,7 @@
 #include "fuzzy_walker/core/ft/contact.h"
 
+#include "fuzzy_walker/core/ceiling.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -31,25 +33,17 @@ std::string validate(const ContactParams& p) {
 }
 
 std::string checkCeiling(const ContactParams& p, const ContactParams& c) {
-  struct Bound { const char* name; double ContactParams::*field; bool upper; };
-  static const Bound bounds[] = {
-      {"contact_load_weight", &ContactParams::load_weight, true},   {"contact_max_lean", &ContactParams::max_lean, true},
-      {"contact_drop_rate", &ContactParams::drop_rate, true},       {"contact_rate_window", &ContactParams::rate_window, true},
-      {"contact_release_time", &ContactParams::release_time, true}, {"contact_hold_effort", &ContactParams::hold_effort, false},
-      {"contact_doubt_effort", &ContactParams::doubt_effort, false}, {"contact_hold_time", &ContactParams::hold_time, false},
-  };
-  constexpr double kSlack = 1e-9;
-  for (const Bound& b : bounds) {
-    const double v = p.*b.field, lim = c.*b.field;
-    const bool past = !std::isfinite(v) || (b.upper ? v > lim + kSlack * std::max(1.0, std::fabs(lim))
-                                                    : v < lim - kSlack * std::max(1.0, std::fabs(lim)));
-    if (past) {
-      std::ostringstream w;
-      w << b.name << " = " << v << " is " << (b.upper ? "above" : "below") << " its launch ceiling " << lim;
-      return w.str();
-    }
-  }
-  return std::string();
+  using B = CeilingBound<ContactParams>;
+  return checkCeilingBounds<ContactParams>(p, c, {
+      B{"contact_load_weight", "", &ContactParams::load_weight, true},
+      B{"contact_max_lean", "N", &ContactParams::max_lean, true},
+      B{"contact_drop_rate", "N/s", &ContactParams::drop_rate, true},
+      B{"contact_rate_window", "s", &ContactParams::rate_window, true},
+      B{"contact_release_time", "s", &ContactParams::release_time, true},
+      B{"contact_hold_effort", "N", &ContactParams::hold_effort, false},
+      B{"contact_doubt_effort", "N", &ContactParams::doubt_effort, false},
+      B{"contact_hold_time", "s", &ContactParams::hold_time, false},
+  });
 }
 
 ContactDetector::ContactDetector() { reset(); }

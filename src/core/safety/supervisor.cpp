@@ -1,5 +1,7 @@
 #include "fuzzy_walker/core/safety/supervisor.h"
 
+#include "fuzzy_walker/core/ceiling.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -44,40 +46,27 @@ std::string validate(const SafetyParams& p) {
 }
 
 std::string checkCeiling(const SafetyParams& p, const SafetyParams& c) {
-  struct Bound { const char* name; const char* unit; double SafetyParams::*field; bool upper; };
-  static const Bound bounds[] = {
-      {"max_linear", "m/s", &SafetyParams::max_linear, true},
-      {"max_reverse", "m/s", &SafetyParams::max_reverse, true},
-      {"max_angular", "rad/s", &SafetyParams::max_angular, true},
-      {"degraded_max_linear", "m/s", &SafetyParams::degraded_max_linear, true},
-      {"linear_accel", "m/s^2", &SafetyParams::linear_accel, true},
-      {"linear_jerk", "m/s^3", &SafetyParams::linear_jerk, true},
-      {"angular_accel", "rad/s^2", &SafetyParams::angular_accel, true},
-      {"deadman_hold", "s", &SafetyParams::deadman_hold, true},
-      {"ft_timeout", "s", &SafetyParams::ft_timeout, true},
-      {"vision_timeout", "s", &SafetyParams::vision_timeout, true},
-      {"base_timeout", "s", &SafetyParams::base_timeout, true},
-      {"max_push", "N", &SafetyParams::max_push, true},
-      {"max_load", "N", &SafetyParams::max_load, true},
-      {"max_load_rate", "N/s", &SafetyParams::max_load_rate, true},
-      {"deadman_force", "N", &SafetyParams::deadman_force, false},
-      {"linear_decel", "m/s^2", &SafetyParams::linear_decel, false},
-      {"fault_linear_decel", "m/s^2", &SafetyParams::fault_linear_decel, false},
-      {"fault_angular_decel", "rad/s^2", &SafetyParams::fault_angular_decel, false},
-  };
-  constexpr double kSlack = 1e-9;  // a value equal to its ceiling, after a deg/s round trip, is within it
-  for (const Bound& b : bounds) {
-    const double v = p.*b.field, lim = c.*b.field;
-    const bool past = !std::isfinite(v) || (b.upper ? v > lim + kSlack * std::max(1.0, std::fabs(lim))
-                                                    : v < lim - kSlack * std::max(1.0, std::fabs(lim)));
-    if (past) {
-      std::ostringstream w;
-      w << b.name << " = " << v << " " << b.unit << " is " << (b.upper ? "above" : "below") << " its launch ceiling "
-        << lim << " " << b.unit;
-      return w.str();
-    }
-  }
-  return std::string();
+  using B = CeilingBound<SafetyParams>;
+  return checkCeilingBounds<SafetyParams>(p, c, {
+      B{"max_linear", "m/s", &SafetyParams::max_linear, true},
+      B{"max_reverse", "m/s", &SafetyParams::max_reverse, true},
+      B{"max_angular", "rad/s", &SafetyParams::max_angular, true},
+      B{"degraded_max_linear", "m/s", &SafetyParams::degraded_max_linear, true},
+      B{"linear_accel", "m/s^2", &SafetyParams::linear_accel, true},
+      B{"linear_jerk", "m/s^3", &SafetyParams::linear_jerk, true},
+      B{"angular_accel", "rad/s^2", &SafetyParams::angular_accel, true},
+      B{"deadman_hold", "s", &SafetyParams::deadman_hold, true},
+      B{"ft_timeout", "s", &SafetyParams::ft_timeout, true},
+      B{"vision_timeout", "s", &SafetyParams::vision_timeout, true},
+      B{"base_timeout", "s", &SafetyParams::base_timeout, true},
+      B{"max_push", "N", &SafetyParams::max_push, true},
+      B{"max_load", "N", &SafetyParams::max_load, true},
+      B{"max_load_rate", "N/s", &SafetyParams::max_load_rate, true},
+      B{"deadman_force", "N", &SafetyParams::deadman_force, false},
+      B{"linear_decel", "m/s^2", &SafetyParams::linear_decel, false},
+      B{"fault_linear_decel", "m/s^2", &SafetyParams::fault_linear_decel, false},
+      B{"fault_angular_decel", "rad/s^2", &SafetyParams::fault_angular_decel, false},
+  });
 }
 
 const char* safetyRuleName(SafetyRule r) {
