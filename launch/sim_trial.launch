@@ -22,8 +22,8 @@
   <param name="safety_supervisor/base_timeout" value="$(eval min(1.0, 0.3 * float(speed)))"/>
   <param name="fuzzy_controller/handle_timeout" value="$(eval 0.1 * float(speed))"/>
   <param name="admittance_controller/handle_timeout" value="$(eval 0.1 * float(speed))"/>
-  <!-- the supervisor's longest excused stall, one control period of the wall clock; a longer one disarms -->
-  <param name="safety_supervisor/max_stall" value="$(eval min(0.5, 0.02 * float(speed)))"/>
+  <!-- the supervisor's longest stall that is not a fault, 0.1 s of the wall clock; a longer one disarms -->
+  <param name="safety_supervisor/max_stall" value="$(eval min(0.5, 0.1 * float(speed)))"/>
   <!-- the F/T driver's silence, judged on the simulated clock too, so a stall of the runner (the clock stands
        still with it) is no silence, and a late record of the loaded machine counts in wall-clock terms -->
   <param name="ft_driver/timeout" value="$(eval 0.1 * float(speed))"/>

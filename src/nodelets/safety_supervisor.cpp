@@ -56,14 +56,15 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
       NODELET_FATAL("safety_supervisor: rate must be 20-500 Hz; not starting, so nothing reaches cmd/safe");
       return;
     }
-    // the longest stall of this stage its freshness checks excuse: one control period; a longer one disarms
-    double max_stall = 1.0 / rate_;
+    // the longest stall of this stage that is not a fault (its freshness checks excuse one period of it); a
+    // longer one disarms
+    double max_stall = core::SafetySupervisor::kDefaultMaxStall;
     pnh.param("max_stall", max_stall, max_stall);
-    if (!std::isfinite(max_stall) || max_stall < 0.5 / rate_ || max_stall > 0.5) {
-      NODELET_FATAL("safety_supervisor: max_stall must be half a period to 0.5 s; not starting");
+    if (!std::isfinite(max_stall) || max_stall < 1.0 / rate_ || max_stall > 0.5) {
+      NODELET_FATAL("safety_supervisor: max_stall must be one control period to 0.5 s; not starting");
       return;
     }
-    supervisor_ = core::SafetySupervisor(max_stall);
+    supervisor_ = core::SafetySupervisor(1.0 / rate_, max_stall);
     if (!readCeiling(pnh)) return;
     scheduler_.reset(new core::StepScheduler(rate_, core::StepScheduler::Mode::EverySample));
     // the watchdog timer runs every period, so a gap of two is this process not running (core::StallClock)
@@ -244,15 +245,20 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  // The profile's working side, from the parameter server: asked before config_mutex_ is taken, since a master
+  // call under load can take longer than ft_timeout and the control thread's callbacks wait on that mutex.
+  std::string profileSide() {
+    std::string profile;
+    getNodeHandle().getParam("profile/side", profile);
+    return profile;
+  }
   // What arming needs beyond the inputs, found now: the base's link against the launch's, and the working side
   // in force (the handle stage's, the abduction estimator's) against the profile's.
-  core::ArmRequest armRequest() {
+  core::ArmRequest armRequest(const std::string& profile) {
     core::ArmRequest r;
     r.base_link_ok = expected_link_.empty() || base_link_ == expected_link_;
     r.base_link = (base_link_.empty() ? std::string("no base/interface") : base_link_) +
                   (expected_link_.empty() ? " (no ~base_link to check it against)" : " (expected " + expected_link_ + ")");
-    std::string profile;
-    getNodeHandle().getParam("profile/side", profile);
     const bool vision_seen = in_.vision_time >= 0 && !abduction_side_.empty();
     r.side_ok = !profile.empty() && handle_side_ == profile && (!vision_seen || abduction_side_ == profile);
     r.side = "profile " + (profile.empty() ? std::string("(none)") : profile) + ", handle stage " +
@@ -261,10 +267,11 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
     return r;
   }
   bool arm(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    const std::string profile = profileSide();
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     in_.now = now();
     in_.lateness = 0.0;
-    res.success = supervisor_.arm(in_, armRequest(), &res.message);
+    res.success = supervisor_.arm(in_, armRequest(profile), &res.message);
     if (res.success) NODELET_WARN("safety_supervisor: ARMED by the arm service");
     else NODELET_WARN("safety_supervisor: arming refused: %s", res.message.c_str());
     step(ros::Time::now());  // the state says so now
@@ -282,11 +289,12 @@ class SafetySupervisorNodelet : public nodelet::Nodelet {
   }
   // Every arming condition, one per line ("PASS|FAIL <name>: <detail>"), without arming: for preflight.
   bool checkArming(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    const std::string profile = profileSide();
     boost::recursive_mutex::scoped_lock lock(config_mutex_);
     in_.now = now();
     res.success = true;
     res.message.clear();
-    for (const core::ArmCondition& c : supervisor_.armingConditions(in_, armRequest())) {
+    for (const core::ArmCondition& c : supervisor_.armingConditions(in_, armRequest(profile))) {
       res.success = res.success && c.ok;
       res.message += std::string(c.ok ? "PASS " : "FAIL ") + c.name + ": " + c.detail + "\n";
     }

@@ -292,9 +292,9 @@ TEST(Safety, TheCeilingBoundsEachLimitInItsUnsafeDirection) {
   EXPECT_NE(checkCeiling(p, ceiling), "");
 }
 
-// A stall of this stage is excused in an input's age up to max_stall (one control period), and a longer one is a
-// fault that disarms: after a 130 ms stall the F/T sample from just before it is not called fresh, and the walker
-// stops until armed again. A negative or non-finite lateness is no lateness.
+// A stall of this stage is excused in an input's age up to one control period; a stall up to max_stall (0.1 s)
+// is not a fault, and a longer one is, which disarms: after a 130 ms stall the walker stops until armed again. A
+// negative or non-finite lateness is no lateness.
 TEST(Safety, AStallIsExcusedUpToOnePeriodAndALongerOneDisarms) {
   Rig r;
   r.drive(3.0);
@@ -319,7 +319,27 @@ TEST(Safety, AStallIsExcusedUpToOnePeriodAndALongerOneDisarms) {
     x.lateness = 0.01;
     EXPECT_EQ(q.sup.step(x, kDt).rule, SafetyRule::FtStale);
   }
-  // a 130 ms stall: the excusal stops at 20 ms, so the sample is stale, and the stall itself disarms
+  // a 73 ms stall (seen beside two busy loops): not a fault, and only one period of it excused, so a sample from
+  // 115 ms before is stale, one from 95 ms before is not
+  {
+    Rig q;
+    q.drive(3.0);
+    SafetyInputs x = healthy(q.t);
+    x.lateness = 0.073;
+    x.handle_time = x.cmd_time = q.t - 0.095;
+    SafetyOutput o = q.sup.step(x, kDt);
+    EXPECT_EQ(o.rule, SafetyRule::Ok);
+    EXPECT_TRUE(o.armed);
+    Rig u;
+    u.drive(3.0);
+    x = healthy(u.t);
+    x.lateness = 0.073;
+    x.handle_time = u.t - 0.125;  // 105 ms with 20 excused: past ft_timeout
+    o = u.sup.step(x, kDt);
+    EXPECT_FALSE(o.armed);
+    EXPECT_EQ(o.latched.rfind("ft_stale", 0), 0u) << o.latched;
+  }
+  // a 130 ms stall, past max_stall: the stall itself disarms, whatever the inputs
   s = healthy(r.t);
   s.lateness = 0.13;
   const SafetyOutput out = r.sup.step(s, kDt);
@@ -329,9 +349,14 @@ TEST(Safety, AStallIsExcusedUpToOnePeriodAndALongerOneDisarms) {
   EXPECT_LT(out.linear, 0.5);  // braking, through the fault deceleration
   r.t += kDt;
   EXPECT_EQ(r.sup.step(healthy(r.t), kDt).rule, SafetyRule::Disarmed);  // stays disarmed after it
-  SafetySupervisor wide(0.2);  // another control period: its own max stall
+  SafetySupervisor wide(0.01, 0.2);  // 100 Hz, a longer limit
+  EXPECT_DOUBLE_EQ(wide.period(), 0.01);
   EXPECT_DOUBLE_EQ(wide.maxStall(), 0.2);
-  EXPECT_DOUBLE_EQ(SafetySupervisor(std::nan("")).maxStall(), 0.02);
+  for (const SafetySupervisor& bad : {SafetySupervisor(std::nan(""), 0.1), SafetySupervisor(0.02, 0.01),
+                                      SafetySupervisor(0.02, INFINITY), SafetySupervisor(-1.0, 0.1)}) {
+    EXPECT_DOUBLE_EQ(bad.period(), 0.02);
+    EXPECT_DOUBLE_EQ(bad.maxStall(), 0.1);
+  }
 }
 
 // Nothing moves until a person arms the walker: unarmed, a healthy command with a hand on the handle gives zero,

@@ -191,13 +191,19 @@ void SafetySupervisor::disarm(const std::string& why) {
   armed_ = false;
 }
 
+SafetySupervisor::SafetySupervisor(double period, double max_stall) {
+  const bool ok = std::isfinite(period) && period > 0 && std::isfinite(max_stall) && max_stall >= period;
+  period_ = ok ? period : kDefaultPeriod;
+  max_stall_ = ok ? max_stall : kDefaultMaxStall;
+}
+
 SafetyOutput SafetySupervisor::step(const SafetyInputs& s, double dt) {
   SafetyOutput out;
   if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
-  // fresh: seen, and no older than the timeout, not counting this stage's own stall up to max_stall; an input
+  // fresh: seen, and no older than the timeout, not counting this stage's own stall up to one period; an input
   // from "after now" (a clock that went back) is not fresh
   const double lateness = std::isfinite(s.lateness) && s.lateness > 0.0 ? s.lateness : 0.0;
-  const double excused = std::min(lateness, max_stall_);
+  const double excused = std::min(lateness, period_);
   auto fresh = [&](double t, double timeout) {
     return t >= 0 && s.now - t >= 0.0 && std::max(0.0, s.now - t - excused) <= timeout;
   };

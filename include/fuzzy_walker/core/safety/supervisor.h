@@ -95,8 +95,8 @@ class LoadRise {
 struct SafetyInputs {
   double now{0};
   /// [s] >= 0: how long this stage itself did not run since the handle sample arrived (StallClock::since, or a
-  /// late timer tick's lateness). The freshness checks excuse it up to the supervisor's max stall (one control
-  /// period); a longer stall is itself a fault, which disarms.
+  /// late timer tick's lateness). The freshness checks excuse it up to one control period; a stall longer than
+  /// the supervisor's max stall is itself a fault, which disarms.
   double lateness{0};
   bool estop{false};
   double cmd_linear{0}, cmd_angular{0}, cmd_time{-1};  // [m/s], [rad/s], [s]
@@ -149,14 +149,19 @@ struct SafetyOutput {
 
 class SafetySupervisor {
  public:
-  /// max_stall [s] > 0: the longest stall of this stage that its freshness checks excuse; longer is a fault
-  /// (one control period of the nodelet).
-  explicit SafetySupervisor(double max_stall = 0.02) : max_stall_(max_stall > 0 && std::isfinite(max_stall) ? max_stall : 0.02) {}
+  /// period [s] > 0: the control period, the part of a stall the freshness checks excuse (a tick that ran before
+  /// the samples queued behind it). max_stall [s] >= period: the longest stall of this stage that is not a fault;
+  /// a longer one disarms. Not finite or out of order: 20 ms and 100 ms (50 Hz, and the F/T timeout, which the
+  /// base driver's own command watchdog also keeps).
+  explicit SafetySupervisor(double period = kDefaultPeriod, double max_stall = kDefaultMaxStall);
+  static constexpr double kDefaultPeriod = 0.02;
+  static constexpr double kDefaultMaxStall = 0.1;
   /// Refuses parameters outside their safe ranges (the previous ones stay). Until a set is accepted every step
   /// commands zero (SafetyRule::Unconfigured).
   bool configure(const SafetyParams& p, std::string* error);
   bool configured() const { return configured_; }
   const SafetyParams& params() const { return p_; }
+  double period() const { return period_; }
   double maxStall() const { return max_stall_; }
 
   /// Each arming condition at `in.now`: configured, no e-stop, the F/T stream healthy and fresh, a host tare since
@@ -180,6 +185,7 @@ class SafetySupervisor {
 
  private:
   SafetyParams p_;
+  double period_;
   double max_stall_;
   double v_{0}, a_{0}, w_{0};  // limiter state: output speed, its rate, turn rate
   double hand_absent_since_{-1};
