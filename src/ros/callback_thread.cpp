@@ -60,7 +60,8 @@ void CallbackThread::loop() {
         if (now >= next->due) {
           lateness = std::chrono::duration<double>(now - next->due).count();
           next->due += next->period;
-          if (next->due <= now) next->due = now + next->period;  // a period or more behind: no burst of missed ticks
+          // a period or more behind: no burst of missed ticks, and back onto a partner's phase if it has one
+          if (next->due <= now) next->due = alignedDue(next->id, next->period, now, now + next->period);
           tick = next->tick;
           ticking_ = next->id;
         } else {
@@ -94,6 +95,13 @@ void CallbackThread::loop() {
   }
 }
 
+CallbackThread::Clock::time_point CallbackThread::alignedDue(TickId id, Clock::duration period, Clock::time_point now,
+                                                           Clock::time_point otherwise) const {
+  for (const Periodic& p : periodic_)
+    if (p.id != id && p.period == period && p.due > now && p.due <= now + period) return p.due;
+  return otherwise;
+}
+
 void CallbackThread::wake() { queue_.addCallback(boost::make_shared<Nothing>(), 0); }
 
 CallbackThread::TickId CallbackThread::addPeriodic(double period, std::function<void(double)> tick) {
@@ -102,7 +110,8 @@ CallbackThread::TickId CallbackThread::addPeriodic(double period, std::function<
   {
     std::lock_guard<std::mutex> lock(periodic_mutex_);
     id = next_id_++;
-    periodic_.push_back(Periodic{id, std::move(tick), seconds(period), Clock::now() + seconds(period)});
+    const Clock::time_point now = Clock::now();
+    periodic_.push_back(Periodic{id, std::move(tick), seconds(period), alignedDue(id, seconds(period), now, now + seconds(period))});
   }
   wake();
   return id;

@@ -134,6 +134,50 @@ TEST(CallbackThread, TicksAtItsPeriodOnItsOwnThreadWithTheirLateness) {
   }
 }
 
+// Two ticks of one period on one thread (the controller's and the supervisor's watchdogs on fw_control) share a
+// phase, so they cost the thread one wake-up per period, not two: the second one added 7 ms after the first runs
+// right after it every period. Judged on the median gap, so a stalled period on a busy machine does not decide.
+TEST(CallbackThread, TicksOfOnePeriodShareOnePhase) {
+  CallbackThread t;
+  t.start("fw_test");
+  using Clock = std::chrono::steady_clock;
+  std::mutex m;
+  std::vector<Clock::time_point> a, b;
+  const CallbackThread::TickId ia = t.addPeriodic(0.02, [&](double) {
+    std::lock_guard<std::mutex> lock(m);
+    a.push_back(Clock::now());
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(7));
+  const CallbackThread::TickId ib = t.addPeriodic(0.02, [&](double) {
+    std::lock_guard<std::mutex> lock(m);
+    b.push_back(Clock::now());
+  });
+  // a third one of another period keeps its own phase (10 ms after it was added, not on the 20 ms ticks')
+  std::vector<Clock::time_point> c;
+  const Clock::time_point c_added = Clock::now();
+  const CallbackThread::TickId ic = t.addPeriodic(0.03, [&](double) {
+    std::lock_guard<std::mutex> lock(m);
+    c.push_back(Clock::now());
+  });
+  ASSERT_TRUE(ia != 0 && ib != 0 && ic != 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  t.removePeriodic(ia);
+  t.removePeriodic(ib);
+  t.removePeriodic(ic);
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_GE(b.size(), 10u);
+  ASSERT_FALSE(c.empty());
+  std::vector<double> gaps;  // [s] from each of b's ticks to the nearest of a's
+  for (const Clock::time_point& tb : b) {
+    double best = 1.0;
+    for (const Clock::time_point& ta : a) best = std::min(best, std::fabs(std::chrono::duration<double>(tb - ta).count()));
+    gaps.push_back(best);
+  }
+  std::sort(gaps.begin(), gaps.end());
+  EXPECT_LT(gaps[gaps.size() / 2], 0.002) << "the second tick of the same period kept a phase of its own";
+  EXPECT_GE(std::chrono::duration<double>(c.front() - c_added).count(), 0.029) << "a tick of another period moved";
+}
+
 TEST(CallbackThread, NoTickAfterRemovePeriodicAndCallbacksStillRunBesideIt) {
   CallbackThread t;
   t.start("fw_test");

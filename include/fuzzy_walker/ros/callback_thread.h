@@ -60,9 +60,11 @@ class CallbackThread {
   static std::shared_ptr<CallbackThread> shared(const std::string& name);
 
   using TickId = int;  // 0: none
-  /// `tick(lateness)` every `period` [s] on this thread, on the monotonic clock, the first one period from now.
-  /// Several ticks may run on one thread (one per nodelet on a shared thread), one at a time, the earliest due
-  /// first. `lateness` is how long after its scheduled instant the tick runs [s, >= 0]. A tick that falls a whole
+  /// `tick(lateness)` every `period` [s] on this thread, on the monotonic clock, the first one period from now,
+  /// or sooner: a tick whose period another tick on this thread already has takes that tick's phase, so the two
+  /// run back to back in one wake-up of the thread instead of one each (the controllers' and the supervisor's
+  /// watchdogs on fw_control). Several ticks may run on one thread (one per nodelet on a shared thread), one at
+  /// a time, the earliest due first. `lateness` is how long after its scheduled instant the tick runs [s, >= 0]. A tick that falls a whole
   /// period behind (a stall, a long callback) runs once, and its schedule starts again one period after it:
   /// missed ticks are not made up in a burst.
   /// Why not a ros::SteadyTimer: roscpp's timer thread wakes about three times per event and then hands the
@@ -81,6 +83,9 @@ class CallbackThread {
   using Clock = std::chrono::steady_clock;
   void loop();
   void wake();  // an empty callback, so a waiting thread looks at the schedule again
+  // The due time of another tick (not `id`) of the same period within (now, now + period], or `otherwise`.
+  // Called with periodic_mutex_ held.
+  Clock::time_point alignedDue(int id, Clock::duration period, Clock::time_point now, Clock::time_point otherwise) const;
 
   ros::CallbackQueue queue_;
   std::atomic<bool> running_{false};
