@@ -160,6 +160,11 @@ if(benchmark_FOUND AND FUZZYLITE_LIB AND FUZZYLITE_INCLUDE)
 else()
   message(STATUS "bench_fuzzy_engine not built: needs libbenchmark-dev and libfuzzylite-dev")
 endif()
+# the bench's floor: the F/T-to-CAN relay without ROS (bench/ft_relay.cpp), on the ROS-free core and io only
+add_executable(ft_relay bench/ft_relay.cpp)
+target_link_libraries(ft_relay ${PROJECT_NAME}_io ${PROJECT_NAME}_core pthread)
+fw_warnings(ft_relay)
+list(APPEND FW_TARGETS ft_relay)
 
 # ---------------------------------------------------------------- install
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_io ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_sim fis_tool decision_demo sim_ft_sensor

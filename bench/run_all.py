@@ -15,6 +15,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import time
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 
@@ -27,7 +28,8 @@ def run(cmd, **kw):
 # The walker's defaults (walker.launch): the handle stage in FtDriver's thread, ft/handle at ft_handle_rate, the
 # send tick locked to the commands' phase (every column but the free-running one).
 DEFAULT = "driver_100"
-COLUMNS = [("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
+FLOOR = "floor"
+COLUMNS = [(FLOOR, "floor: ft_relay, no ROS"), ("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
            ("driver_100", "driver stage, 100 Hz"),
            ("driver_100_nocoalesce", "driver stage, 100 Hz, a read per datagram"), ("driver_100_free", "driver stage, 100 Hz, free-running tick"),
            ("driver_100_own_threads", "driver stage, 100 Hz, a control thread per nodelet"),
@@ -51,7 +53,36 @@ def engine_runs(engine, n=5):
     return mid, [r[2] for r in runs]
 
 
+def cpu_times():
+    """/proc/stat's aggregate line: (steal, busy, total) [s] since boot, busy being every state but idle, iowait and
+    steal."""
+    f = [int(x) for x in open("/proc/stat").readline().split()[1:]]
+    tck = os.sysconf("SC_CLK_TCK")
+    steal = f[7] if len(f) > 7 else 0
+    return steal / tck, (sum(f[:8]) - f[3] - f[4] - steal) / tck, sum(f[:8]) / tck
+
+
+def git_describe():
+    r = subprocess.run(["git", "-C", HERE, "describe", "--always", "--dirty"], capture_output=True, text=True)
+    return r.stdout.strip() or "unknown"
+
+
+class Tee:
+    """Prints and keeps every line, for the results file."""
+
+    def __init__(self):
+        self.lines = []
+
+    def __call__(self, *args):
+        line = " ".join(str(a) for a in args)
+        print(line, flush=True)
+        self.lines.append(line)
+
+
 def main():
+    started = time.time()
+    st0, busy0, tot0 = cpu_times()
+    commit = git_describe()
     seconds = float(os.environ.get("FW_BENCH_SECONDS", "60"))
     engine = os.environ["FW_BENCH_ENGINE"]
 
@@ -95,75 +126,130 @@ def main():
     twist = re.search(r"every sample ([0-9.]+), 100 Hz mean ([0-9.]+), 50 Hz mean ([0-9.]+)", r.stdout)
 
     ok = lambda c: "met" if c else "**missed**"  # noqa: E731
+    out = Tee()
+    st1, busy1, tot1 = cpu_times()
+    wall = time.time() - started
+    steal = st1 - st0
+    # everything the host ran over the run, this benchmark included, in % of its cores
+    host_busy = 100.0 * (busy1 - busy0) / max(tot1 - tot0, 1e-9)
 
     def cells(key, fmt, with_max=False):
-        out = []
+        vals = []
         for name, _ in COLUMNS:
             x = s[name].get(key)
-            out.append("-" if not x else (fmt % ((x["p50"], x["p99"], x["max"]) if with_max else (x["p50"], x["p99"]))))
-        return out
+            vals.append("-" if not x else (fmt % ((x["p50"], x["p99"], x["max"]) if with_max else (x["p50"], x["p99"]))))
+        return vals
 
-    print()
-    print("Default (walker.launch): %s. Verdicts are on the default; the ratio on the default in one manager "
-          "against the same in standalone processes." % dict(COLUMNS)[DEFAULT])
-    print()
-    print("| figure | " + " | ".join(c for _, c in COLUMNS) + " | target | verdict |")
-    print("|---|" + "---|" * (len(COLUMNS) + 2))
-    proc, proc_sep = new["processing_us"], sep["processing_us"]
-    row = lambda name, vals, target, verdict: print(  # noqa: E731
-        "| %s | %s | %s | %s |" % (name, " | ".join(vals), target, verdict))
-    row("2. processing: datagram read by FtDriver -> command at ranger_base [µs] p50 / p99 (probe window, n %d)"
-        % proc["n"], cells("processing_us", "%.0f / %.0f"),
-        "p99 ≤ 500 µs (realtime_priority 20: %s); ≥ 2× lower than standalone (%.1f× at p99)"
-        % (ok(s["driver_100_rt"]["processing_us"]["p99"] <= 500) if rt_ran else "not permitted here",
-           proc_sep["p99"] / proc["p99"]),
-        "%s, %s" % (ok(proc["p99"] <= 500), ok(proc_sep["p99"] / proc["p99"] >= 2.0)))
-    row("2. delivery: RDT packet (stamp) -> datagram read by FtDriver [µs] p50 / p99", cells("delivery_us", "%.0f / %.0f"),
-        "(the simulated sensor, the loopback, the receive thread's wake-up)", "")
-    row("2. ranger_base: command received -> its first 0x111 written [µs] p50 / p99", cells("base_hop_us", "%.0f / %.0f"),
-        "(phase-locked: send_delay 2 ms after the latest recent arrival, at most 9 ms after the expected one)", "")
-    row("1A. RDT packet -> command at ranger_base [µs] p50 / p99 / max (sensor stamp on)",
-        cells("path_a_us", "%.0f / %.0f / %.0f", True), "(includes the simulator's and the loopback's jitter)", "")
-    row("1B. RDT packet -> 0x111 frame written [µs] p50 / p99 / max", cells("path_b_us", "%.0f / %.0f / %.0f", True), "", "")
+    floor = s[FLOOR]
+    proc, proc_sep, proc_floor = new["processing_us"], sep["processing_us"], floor["processing_us"]
+    r99, r50 = proc["p99"] / proc_floor["p99"], proc["p50"] / proc_floor["p50"]
+    rcpu = new["cpu_percent"] / floor["cpu_percent"]
+    rsep = proc_sep["p99"] / proc["p99"]
+    out("# fuzzy_walker bench, %s, %s" % (time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(started)), commit))
+    out()
+    out("- date: %s; commit: `%s` (git describe --always --dirty); host: %d cores, %s"
+        % (time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime(started)), commit, os.cpu_count() or 0,
+           os.uname().release))
+    out("- run: %.0f s; %.0f s per configuration's main window, %.0f s probe window" % (wall, seconds, 30.0))
+    out("- host: steal time %.1f s over the run (/proc/stat, all cores), %.1f s in the floor's and the default's "
+        "main windows; every core busy %.1f %% of the run (this benchmark included)"
+        % (steal, floor.get("steal_s", 0.0) + new.get("steal_s", 0.0), host_busy))
+    out()
+    out("Default (walker.launch): %s. The floor: bench/ft_relay, the same F/T-to-CAN work without ROS on the same "
+        "simulators, run right before the default (doc/performance.md). Verdicts are on the default; the ratios "
+        "against the floor and against standalone processes are from the same run." % dict(COLUMNS)[DEFAULT])
+    out()
+    out("## Targets")
+    out()
+    out("| target | default | against | ratio | limit | verdict |")
+    out("|---|---|---|---|---|---|")
+    out("| processing p99 against the floor | %.0f µs | floor %.0f µs | %.2f× | ≤ 2× | %s |"
+        % (proc["p99"], proc_floor["p99"], r99, ok(r99 <= 2.0)))
+    out("| processing p50 against the floor | %.0f µs | floor %.0f µs | %.2f× | ≤ 1.5× | %s |"
+        % (proc["p50"], proc_floor["p50"], r50, ok(r50 <= 1.5)))
+    out("| CPU against the floor | %.1f %% | floor %.1f %% | %.2f× | ≤ 2× | %s |"
+        % (new["cpu_percent"], floor["cpu_percent"], rcpu, ok(rcpu <= 2.0)))
+    out("| CPU at walker.launch's defaults | %.1f %% | one core | | ≤ 5 %% | %s |"
+        % (new["cpu_percent"], ok(new["cpu_percent"] <= 5.0)))
+    out("| processing p99, standalone against one manager | %.0f µs | standalone %.0f µs | %.2f× | ≥ 2× | %s |"
+        % (proc["p99"], proc_sep["p99"], rsep, ok(rsep >= 2.0)))
     age = new["command_age_us"]
-    row("3. command age at each 0x111 frame [µs] p50 / p99 / max", cells("command_age_us", "%.0f / %.0f / %.0f", True),
-        "p99 ≤ 21,000 µs (free-running tick: %s)" % ok(s["driver_100_free"]["command_age_us"]["p99"] <= 21000),
-        ok(age["p99"] <= 21000))
-    row("2. CPU of the stack at 1 kHz F/T, 30 Hz skeleton, 50 Hz CAN [%% of one core], %.0f s" % seconds,
-        ["%.1f" % s[n]["cpu_percent"] for n, _ in COLUMNS], "≤ 10 %", ok(new["cpu_percent"] <= 10.0))
-    row("2. RSS of the stack: start -> end [MB], growth",
-        ["%.1f -> %.1f, %+.2f" % (s[n]["rss_kb"][0][1] / 1024, s[n]["rss_kb"][-1][1] / 1024, s[n]["rss_growth_kb"] / 1024)
-         for n, _ in COLUMNS], "growth < 1 MB", ok(all(s[n]["rss_growth_kb"] < 1024 for n, _ in COLUMNS)))
-    blank = [""] * (len(COLUMNS) - 1)
-    row("4. fuzzy inference [µs], median of 5 runs: fuzzy_walker / fuzzylite res. 100 (res. %s)" % matched,
-        ["%.3f / %.3f (%.3f): %.1f× (%.1f×); runs %s" % (ours, fl100, flm, ratio100, ratiom,
-                                                       ", ".join("%.1f×" % x for x in ratios))] + blank,
-        "≥ 50× vs fuzzylite res. 100", ok(ratio100 >= 50))
-    row("F/T driver, highest tested rate with zero loss [Hz]", ["%.0f" % lossless] + blank, "≥ 7000 Hz", ok(lossless >= 7000))
+    out("| command age at each 0x111 p99 | %.0f µs | | | ≤ 21,000 µs | %s |" % (age["p99"], ok(age["p99"] <= 21000)))
+    out("| RSS growth over the window, every column | %+.2f MB | | | < 1 MB | %s |"
+        % (new["rss_growth_kb"] / 1024, ok(all(s[n]["rss_growth_kb"] < 1024 for n, _ in COLUMNS))))
+    out("| fuzzy inference against fuzzylite res. 100, median of 5 | %.3f µs | %.3f µs | %.1f× | ≥ 50× | %s |"
+        % (ours, fl100, ratio100, ok(ratio100 >= 50)))
+    out("| F/T driver, highest tested rate with zero loss | %.0f Hz | | | ≥ 7,000 Hz | %s |"
+        % (lossless, ok(lossless >= 7000)))
     if twist:
-        row("2 Hz wrist twist (1 N m) on an 83 Hz, 0.3 N m vibration and 0.1 N m noise: rms error of what the 50 Hz "
-            "step sees [N m] (core::HandleAverager)",
-            [twist.group(1) if name in ("old", "driver") else twist.group(2) for name, _ in COLUMNS],
-            "the mean tracks better than every sample", ok(float(twist.group(2)) < float(twist.group(1))))
+        out("| 2 Hz twist, rms error of what the 50 Hz step sees (core::HandleAverager) | %s N m (100 Hz mean) | "
+            "%s N m (every sample) | | lower | %s |" % (twist.group(2), twist.group(1),
+                                                       ok(float(twist.group(2)) < float(twist.group(1)))))
     for t in pose["timing"]:
-        node = t["mode"].startswith("video")
-        row("5. pose_detector, MediaPipe %s model_complexity %d, %s, %s [ms/frame] median / p90 (n %d)"
-            % (pose["mediapipe"], t["complexity"], t["size"], t["mode"], t["n"]),
-            ["%.1f / %.1f" % (t["median"], t["p90"])] + blank,
-            "≤ 33 ms: keeps up with a 30 Hz camera" if node else "(after the person is lost)",
-            ok(t["p90"] <= 33.3) if node else "")
-    print()
-    print("pose_detector, the two modes on the same photographs (shoulder abduction [deg]; rgbd: 2D keypoints on a "
-          "flat synthetic depth, i.e. the image-plane angle; webcam: MediaPipe's world landmarks):")
+        if t["mode"].startswith("video"):
+            out("| pose_detector %s, %s, p90 | %.1f ms | | | ≤ 33 ms | %s |"
+                % (t["size"], t["mode"], t["p90"], ok(t["p90"] <= 33.3)))
+    out()
+    out("## Every column")
+    out()
+    out("| figure | " + " | ".join(c for _, c in COLUMNS) + " |")
+    out("|---|" + "---|" * len(COLUMNS))
+    row = lambda name, vals: out("| %s | %s |" % (name, " | ".join(vals)))  # noqa: E731
+    row("processing: datagram read -> command at the CAN output [µs] p50 / p99 (probe window, n %d)" % proc["n"],
+        cells("processing_us", "%.0f / %.0f"))
+    row("delivery: RDT packet (stamp) -> datagram read [µs] p50 / p99", cells("delivery_us", "%.0f / %.0f"))
+    row("CAN output: command there -> its first 0x111 written [µs] p50 / p99", cells("base_hop_us", "%.0f / %.0f"))
+    row("path A: RDT packet -> command at the CAN output [µs] p50 / p99 / max", cells("path_a_us", "%.0f / %.0f / %.0f", True))
+    row("path B: RDT packet -> 0x111 frame written [µs] p50 / p99 / max", cells("path_b_us", "%.0f / %.0f / %.0f", True))
+    row("command age at each 0x111 frame [µs] p50 / p99 / max", cells("command_age_us", "%.0f / %.0f / %.0f", True))
+    row("CPU at 1 kHz F/T, 30 Hz skeleton (not the floor), 50 Hz CAN [%% of one core], %.0f s" % seconds,
+        ["%.1f" % s[n]["cpu_percent"] for n, _ in COLUMNS])
+    row("steal time in the main window [s]", ["%.1f" % s[n].get("steal_s", 0.0) for n, _ in COLUMNS])
+    row("RSS: start -> end [MB], growth",
+        ["%.1f -> %.1f, %+.2f" % (s[n]["rss_kb"][0][1] / 1024, s[n]["rss_kb"][-1][1] / 1024, s[n]["rss_growth_kb"] / 1024)
+         for n, _ in COLUMNS])
+    row("wake-ups of the measured processes [1/s] (voluntary context switches)",
+        ["%.0f" % sum(t["wakeups_per_s"] for t in s[n].get("threads", [])) for n, _ in COLUMNS])
+    row("frames (rate, processes)", ["%d (%.1f Hz, %d)" % (s[n]["frames"], s[n]["frame_rate_hz"], s[n]["processes"])
+                                     for n, _ in COLUMNS])
+    out()
+    out("Realtime column: %s." % ("SCHED_FIFO 20 for the manager, 21 for the F/T receive thread" if rt_ran else
+                                   "SCHED_FIFO NOT PERMITTED HERE, it ran at normal priority"))
+    out("Fuzzy engine runs (ratio at res. 100): %s; fuzzylite at res. %s (the coarsest within 0.05 deg/s): %.3f µs, %.1f×."
+        % (", ".join("%.1f×" % x for x in ratios), matched, flm, ratiom))
+    out("F/T: " + "; ".join(ft_lines))
+    for t in pose["timing"]:
+        out("pose_detector, MediaPipe %s model_complexity %d, %s, %s [ms/frame]: median %.1f, p90 %.1f (n %d)"
+            % (pose["mediapipe"], t["complexity"], t["size"], t["mode"], t["median"], t["p90"], t["n"]))
     for m in pose["modes"]:
-        print("  %s, %s arm: rgbd %.1f, webcam %.1f, difference %+.1f (visibility of shoulder, elbow, hip %s)"
-              % (m["photograph"], m["arm"], m["rgbd_deg"], m["world_deg"], m["difference_deg"],
-                 ", ".join("%.2f" % v for v in m["visibility"])))
-    print()
-    print("F/T: " + "; ".join(ft_lines))
-    print("frames: " + ", ".join("%s %d (%.1f Hz, %d processes)" % (n, s[n]["frames"], s[n]["frame_rate_hz"],
-                                                                   s[n]["processes"]) for n, _ in COLUMNS))
+        out("pose_detector modes, %s, %s arm: shoulder abduction rgbd %.1f, webcam %.1f deg, difference %+.1f "
+            "(visibility of shoulder, elbow, hip %s)" % (m["photograph"], m["arm"], m["rgbd_deg"], m["world_deg"],
+                                                         m["difference_deg"], ", ".join("%.2f" % v for v in m["visibility"])))
+    out()
+    out("## Threads: wake-ups per second over the main window (/proc/PID/task/*/status and stat)")
+    out()
+    for name in (FLOOR, DEFAULT):
+        out("%s (%s):" % (dict(COLUMNS)[name], name))
+        out()
+        out("| thread | tid | wake-ups/s (voluntary switches) | every switch/s | CPU [% of one core] |")
+        out("|---|---|---|---|---|")
+        for t in s[name].get("threads", []):
+            if t["wakeups_per_s"] >= 0.5 or t["cpu_percent"] >= 0.05:
+                out("| %s | %d | %.1f | %.1f | %.2f |" % (t["name"], t["tid"], t["wakeups_per_s"], t["switches_per_s"],
+                                                       t["cpu_percent"]))
+        out()
+    path = results_path(started, commit)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write("\n".join(out.lines) + "\n")
+    print("bench: results written to %s" % path)
     return 0
+
+
+def results_path(started, commit):
+    """FW_BENCH_RESULTS, or bench/results/<UTC date and time>-<git describe>.md in the checkout."""
+    return os.environ.get("FW_BENCH_RESULTS") or os.path.join(
+        HERE, "results", "%s-%s.md" % (time.strftime("%Y-%m-%d-%H%M", time.gmtime(started)), commit))
 
 
 if __name__ == "__main__":

@@ -79,6 +79,19 @@ LAUNCH = """<launch>
 </launch>"""
 
 
+# The floor's run: the same two simulators on the same settings, and bench/ft_relay (no ROS) in the stack's place.
+FLOOR_LAUNCH = """<launch>
+  <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor" launch-prefix="nice -n 10">
+    <param name="rate" value="1000"/><param name="records_per_packet" value="1"/>
+    <param name="port" value="{rdt}"/><param name="http_port" value="{http}"/>
+    <rosparam param="wrench">[15.0, 0.0, 0.0, 0.0, 0.0, 0.3]</rosparam>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="sim_base" args="standalone fuzzy_walker/SimRangerBase" launch-prefix="nice -n 10">
+    <param name="interface" value="unix"/><param name="unix_wire" value="{wire}"/>
+  </node>
+</launch>"""
+
+
 def free_port(kind=socket.SOCK_STREAM):
     s = socket.socket(socket.AF_INET, kind)
     s.bind(("127.0.0.1", 0))
@@ -122,6 +135,48 @@ def sched_policy(pid):
     return int(open("/proc/%d/stat" % pid).read().rsplit(")", 1)[1].split()[38])
 
 
+def thread_counters(pids):
+    """Per thread of pids: (pid, tid) -> [name, voluntary + involuntary context switches, voluntary, utime+stime
+    ticks]. A voluntary switch is the thread blocking (poll, futex, sleep): each is one wake-up later."""
+    out = {}
+    for p in pids:
+        try:
+            tids = os.listdir("/proc/%d/task" % p)
+        except OSError:
+            continue
+        for t in tids:
+            d = "/proc/%d/task/%s/" % (p, t)
+            try:
+                st = {k: v.strip() for k, v in (ln.split(":", 1) for ln in open(d + "status") if ":" in ln)}
+                f = open(d + "stat").read().rsplit(")", 1)[1].split()
+                vol, inv = int(st["voluntary_ctxt_switches"]), int(st["nonvoluntary_ctxt_switches"])
+                out[(p, int(t))] = [st["Name"], vol + inv, vol, int(f[11]) + int(f[12])]
+            except (OSError, KeyError, ValueError, IndexError):
+                continue
+    return out
+
+
+def thread_rates(before, after, wall):
+    """Threads alive over the whole window, busiest first: name, tid, wake-ups/s (voluntary switches), all
+    switches/s, CPU [% of one core]."""
+    tck = os.sysconf("SC_CLK_TCK")
+    rows = []
+    for k, a in after.items():
+        b = before.get(k)
+        if b is None or b[0] != a[0]:
+            continue
+        rows.append({"name": a[0], "pid": k[0], "tid": k[1], "wakeups_per_s": (a[2] - b[2]) / wall,
+                     "switches_per_s": (a[1] - b[1]) / wall, "cpu_percent": (a[3] - b[3]) / tck / wall * 100.0})
+    rows.sort(key=lambda r: -r["wakeups_per_s"])
+    return rows
+
+
+def steal_seconds():
+    """The host's steal time since boot [s], all cores (/proc/stat): time its hypervisor gave to others."""
+    f = open("/proc/stat").readline().split()
+    return int(f[8]) / os.sysconf("SC_CLK_TCK") if len(f) > 8 else 0.0
+
+
 def rss_kb(pid):
     for line in open("/proc/%d/status" % pid):
         if line.startswith("VmRSS:"):
@@ -151,6 +206,12 @@ CONFIGS = {"old": (False, False, 0.0, True), "driver": (False, True, 0.0, True),
            "driver_100_own_threads": (False, True, 100.0, True, 0, True, ""),
            "driver_100_standalone": (True, True, 100.0, True),
            "driver_100_rt": (False, True, 100.0, True, 20)}
+FLOOR = "floor"  # bench/ft_relay in the stack's place (run_floor), run right before the default
+BENCH_WRENCH = [15.0, 0.0, 0.0, 0.0, 0.0, 0.3]  # [N, N m] the simulated sensor's wrench (LAUNCH, FLOOR_LAUNCH)
+# The floor right before the default, and standalone right after it: the two ratios' pairs are a few minutes apart,
+# not a quarter of an hour of a shared host's changing load.
+ORDER = [FLOOR, "driver_100", "driver_100_standalone", "old", "driver", "driver_100_nocoalesce", "driver_100_free",
+         "driver_100_own_threads", "driver_100_rt"]
 PROBE_SECONDS = 30.0  # 1,500 commands: a p99 from the 15th-worst, not the 8th (it moved by half between runs at 15 s)
 
 
@@ -224,6 +285,7 @@ def measure(proc, seconds):
 
     timer = rospy.Timer(rospy.Duration(1.0 / 30.0), skeleton)
     below_the_stack()
+    arm_if_needed()
     # warm up: the driver fetches calibration, the base enters CAN mode, the walker starts moving
     deadline = time.monotonic() + 40.0
     while time.monotonic() < deadline and not [t for t in timings if t.arrival_latency < 0.05]:
@@ -232,6 +294,8 @@ def measure(proc, seconds):
     pids = graph_pids(proc.pid)
     timings.clear()
     c0 = {p: cpu_ticks(p) for p in pids}
+    th0 = thread_counters(pids)
+    steal0 = steal_seconds()
     w0 = time.monotonic()
     rss = [(0.0, sum(rss_kb(p) for p in pids))]
     while time.monotonic() - w0 < seconds:
@@ -239,6 +303,8 @@ def measure(proc, seconds):
         rss.append((time.monotonic() - w0, sum(rss_kb(p) for p in pids)))
     wall = time.monotonic() - w0
     cpu = sum(cpu_ticks(p) - c0[p] for p in pids) / os.sysconf("SC_CLK_TCK") / wall * 100.0
+    threads = thread_rates(th0, thread_counters(pids), wall)
+    steal = steal_seconds() - steal0
     frames = list(timings)
     # probe window: the datagram times of every sample, to take the stack's own processing apart
     receipts = {}
@@ -273,7 +339,154 @@ def measure(proc, seconds):
             "probe_path_a_us": pct(np.array([t.arrival_latency for t in probed if t.first_frame]) * 1e6),
             "processes": len(pids), "rss_kb": rss, "rss_growth_kb": rss[-1][1] - rss[1][1] if len(rss) > 1 else 0,
             "frames": len(frames), "frame_rate_hz": len(frames) / wall,
-            "realtime_processes": sum(1 for p in pids if sched_policy(p) == 1)}  # SCHED_FIFO
+            "realtime_processes": sum(1 for p in pids if sched_policy(p) == 1),  # SCHED_FIFO
+            "threads": threads, "steal_s": steal}
+
+
+def arm_if_needed(timeout=30.0):
+    """Arms a stack that starts disarmed: where the supervisor offers safety/arm (std_srvs/Trigger), tares the
+    handle (ft/tare) while the simulated sensor reads zero, puts the bench's wrench back, then calls safety/arm
+    until it succeeds. A stack without safety/arm (it starts armed) is left alone. Raises if arming fails within
+    `timeout` [s], so a bench of a stack that never moves fails instead of printing idle figures."""
+    import rosservice
+    import rospy
+    from geometry_msgs.msg import WrenchStamped
+    from std_srvs.srv import Trigger
+
+    def services():
+        try:
+            return set(rosservice.get_service_list())
+        except rosservice.ROSServiceIOException:
+            return set()
+
+    # the stage's ft/tare comes up with the driver; give the supervisor a few seconds more to offer safety/arm
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and "/ft/tare" not in services():
+        time.sleep(0.2)
+    wait_arm = time.monotonic() + 5.0
+    while time.monotonic() < wait_arm and "/safety/arm" not in services():
+        time.sleep(0.2)
+    if "/safety/arm" not in services():
+        return False
+    wrench = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=5, latch=True)
+
+    def set_wrench(w):
+        m = WrenchStamped()
+        m.wrench.force.x, m.wrench.force.y, m.wrench.force.z = w[:3]
+        m.wrench.torque.x, m.wrench.torque.y, m.wrench.torque.z = w[3:]
+        wrench.publish(m)
+
+    while time.monotonic() < deadline and wrench.get_num_connections() == 0:
+        time.sleep(0.1)
+    tare, arm = rospy.ServiceProxy("ft/tare", Trigger), rospy.ServiceProxy("safety/arm", Trigger)
+    set_wrench([0.0] * 6)
+    time.sleep(0.5)  # the tare averages the latest samples (50 at 1 kHz): let the zero reach them
+    why = "no answer"
+    while time.monotonic() < deadline:
+        try:
+            r = tare()
+            why = "ft/tare: " + r.message
+            if r.success:
+                break
+        except rospy.ServiceException as e:
+            why = "ft/tare: %s" % e
+        time.sleep(0.5)
+    else:
+        raise RuntimeError("stack_bench: could not tare (%s)" % why)
+    set_wrench(BENCH_WRENCH)
+    while time.monotonic() < deadline:
+        try:
+            r = arm()
+            why = "safety/arm: " + r.message
+            if r.success:
+                return True
+        except rospy.ServiceException as e:
+            why = "safety/arm: %s" % e
+        time.sleep(0.5)
+    raise RuntimeError("stack_bench: could not arm (%s)" % why)
+
+
+def run_floor(seconds=60.0, log=None):
+    """The floor column: bench/ft_relay (FW_BENCH_RELAY) on the same simulators and input, timed like the stack
+    (warm-up, the main window for CPU and the command age, the probe window for the processing). Its figures come
+    from its own records: the same clocks and the same points of the path as the stack's (ft_relay.cpp)."""
+    relay_bin = os.environ["FW_BENCH_RELAY"]
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
+    rdt, http = free_port(socket.SOCK_DGRAM), free_port()
+    wire = "bench_%d_%d" % (os.getpid(), port)
+    with tempfile.NamedTemporaryFile("w", suffix=".launch", delete=False) as f:
+        f.write(FLOOR_LAUNCH.format(rdt=rdt, http=http, wire=wire))
+        launch_file = f.name
+    out = tempfile.NamedTemporaryFile(suffix=".txt", delete=False).name
+    sims = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
+                            stderr=subprocess.STDOUT, start_new_session=True)
+    relay = None
+    try:
+        import rosgraph
+        t0 = time.monotonic()
+        os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
+        while not rosgraph.is_master_online():
+            if time.monotonic() - t0 > 30:
+                raise RuntimeError("no ROS master")
+            time.sleep(0.2)
+        relay = subprocess.Popen([relay_bin, "--port", str(rdt), "--calibration-url",
+                                  "http://127.0.0.1:%d/netftcalapi.xml" % http, "--wire", wire, "--out", out],
+                                 stdout=log, stderr=log)
+        # warm-up as the stack's: the simulators up, the calibration fetched, the stream started, then 3 s
+        time.sleep(8.0)
+        if relay.poll() is not None:
+            raise RuntimeError("ft_relay exited with %d" % relay.returncode)
+        pids = [relay.pid]
+        c0 = cpu_ticks(relay.pid)
+        th0 = thread_counters(pids)
+        steal0 = steal_seconds()
+        w0 = time.monotonic()
+        rss = [(0.0, rss_kb(relay.pid))]
+        while time.monotonic() - w0 < seconds:
+            time.sleep(5.0)
+            rss.append((time.monotonic() - w0, rss_kb(relay.pid)))
+        w1 = time.monotonic()
+        wall = w1 - w0
+        cpu = (cpu_ticks(relay.pid) - c0) / os.sysconf("SC_CLK_TCK") / wall * 100.0
+        threads = thread_rates(th0, thread_counters(pids), wall)
+        steal = steal_seconds() - steal0
+        time.sleep(2.0)
+        p0 = time.monotonic()
+        time.sleep(PROBE_SECONDS)
+        p1 = time.monotonic()
+        relay.send_signal(signal.SIGTERM)
+        if relay.wait(30) != 0:
+            raise RuntimeError("ft_relay exited with %d" % relay.returncode)
+        rec = np.loadtxt(out, ndmin=2)
+    finally:
+        if relay is not None and relay.poll() is None:
+            relay.kill()
+            relay.wait()
+        os.killpg(sims.pid, signal.SIGINT)
+        try:
+            sims.wait(30)
+        except subprocess.TimeoutExpired:
+            os.killpg(sims.pid, signal.SIGKILL)
+            sims.wait()
+        os.unlink(launch_file)
+        if os.path.exists(out):
+            os.unlink(out)
+    stamp, read, ready, written, mono = rec.T if len(rec) else [np.zeros(0)] * 5
+    main_w = (mono >= w0) & (mono <= w1)
+    probe_w = (mono >= p0) & (mono <= p1)
+    pct = lambda x: {"p50": float(np.percentile(x, 50)), "p99": float(np.percentile(x, 99)),  # noqa: E731
+                     "max": float(np.max(x)), "n": int(len(x))} if len(x) else None
+    us = lambda x: np.asarray(x) * 1e6  # noqa: E731
+    frames = int(main_w.sum())
+    return {"path_a_us": pct(us(ready - stamp)[main_w]), "path_b_us": pct(us(written - stamp)[main_w]),
+            "command_age_us": pct(us(written - stamp)[main_w]), "cpu_percent": cpu,
+            "processing_us": pct(us(ready - read)[probe_w]), "base_hop_us": pct(us(written - ready)[probe_w]),
+            "delivery_us": pct(us(read - stamp)[probe_w]), "probe_commands": int(probe_w.sum()),
+            "probe_path_a_us": pct(us(ready - stamp)[probe_w]),
+            "processes": 1, "rss_kb": rss, "rss_growth_kb": rss[-1][1] - rss[1][1] if len(rss) > 1 else 0,
+            "frames": frames, "frame_rate_hz": frames / wall, "realtime_processes": 0, "threads": threads,
+            "steal_s": steal}
 
 
 def main():
@@ -284,7 +497,7 @@ def main():
     args = ap.parse_args()
     res = {}
     with open(args.log, "a") as log:
-        for name in CONFIGS:
+        for name in ORDER:
             print("stack_bench: %s, %.0f s ..." % (name, args.seconds), flush=True)
             res[name] = run_child(name, args.seconds, log)
     if args.json:
@@ -306,6 +519,9 @@ if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[1] == "--child":
         name = sys.argv[2]
         secs = float(sys.argv[4])
-        print(json.dumps(run_config(*CONFIGS[name], seconds=secs, log=sys.stderr)))
+        if name == FLOOR:
+            print(json.dumps(run_floor(seconds=secs, log=sys.stderr)))
+        else:
+            print(json.dumps(run_config(*CONFIGS[name], seconds=secs, log=sys.stderr)))
     else:
         main()
