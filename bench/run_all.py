@@ -29,7 +29,7 @@ def run(cmd, **kw):
 # send tick locked to the commands' phase (every column but the free-running one).
 DEFAULT = "driver_100"
 FLOOR = "floor"
-COLUMNS = [(FLOOR, "floor: ft_relay, no ROS"), ("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
+COLUMNS = [(FLOOR, "floor: ft_relay, no ROS, beside the default"), ("old", "old path: FtInput, every sample"), ("driver", "driver stage, every sample"),
            ("driver_100", "driver stage, 100 Hz"),
            ("driver_100_nocoalesce", "driver stage, 100 Hz, a read per datagram"), ("driver_100_free", "driver stage, 100 Hz, free-running tick"),
            ("driver_100_own_threads", "driver stage, 100 Hz, a control thread per nodelet"),
@@ -97,6 +97,7 @@ def main():
     s = json.load(open(out_json))
     os.unlink(out_json)
     new, sep = s[DEFAULT], s["driver_100_standalone"]
+    s[FLOOR] = new["floor"]  # the column: the floor beside the default, over the default's windows
     # realtime_exec falls back to normal priority, with a warning, where SCHED_FIFO is not permitted: say so in
     # the table rather than print a normal-priority run under the realtime name
     rt_ran = bool(s["driver_100_rt"]["realtime_processes"])
@@ -151,13 +152,14 @@ def main():
         % (time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime(started)), commit, os.cpu_count() or 0,
            os.uname().release))
     out("- run: %.0f s; %.0f s per configuration's main window, %.0f s probe window" % (wall, seconds, 30.0))
-    out("- host: steal time %.1f s over the run (/proc/stat, all cores), %.1f s in the floor's and the default's "
-        "main windows; every core busy %.1f %% of the run (this benchmark included)"
-        % (steal, floor.get("steal_s", 0.0) + new.get("steal_s", 0.0), host_busy))
+    out("- host: steal time %.1f s over the run (/proc/stat, all cores), %.1f s in the default's main window; every "
+        "core busy %.1f %% of the run (this benchmark and everything else on the host)"
+        % (steal, new.get("steal_s", 0.0), host_busy))
     out()
-    out("Default (walker.launch): %s. The floor: bench/ft_relay, the same F/T-to-CAN work without ROS on the same "
-        "simulators, run right before the default (doc/performance.md). Verdicts are on the default; the ratios "
-        "against the floor and against standalone processes are from the same run." % dict(COLUMNS)[DEFAULT])
+    out("Default (walker.launch): %s. The floor: bench/ft_relay, the same F/T-to-CAN work without ROS, on "
+        "simulators of its own with the same settings, running beside each configuration over the same windows "
+        "(doc/performance.md); its column is the one beside the default. Verdicts are on the default; the ratios "
+        "against the floor and against standalone processes are from this run." % dict(COLUMNS)[DEFAULT])
     out()
     out("## Targets")
     out()
@@ -205,6 +207,14 @@ def main():
     row("CPU at 1 kHz F/T, 30 Hz skeleton (not the floor), 50 Hz CAN [%% of one core], %.0f s" % seconds,
         ["%.1f" % s[n]["cpu_percent"] for n, _ in COLUMNS])
     row("steal time in the main window [s]", ["%.1f" % s[n].get("steal_s", 0.0) for n, _ in COLUMNS])
+    beside = lambda n, f: f(s[n]["floor"]) if n != FLOOR else "(this)"  # noqa: E731
+    row("the floor beside this column, same windows: processing p50 / p99 [µs], CPU [%]",
+        [beside(n, lambda f: "%.0f / %.0f, %.1f" % (f["processing_us"]["p50"], f["processing_us"]["p99"],
+                                                    f["cpu_percent"])) for n, _ in COLUMNS])
+    row("this column against the floor beside it: processing p50, p99, CPU",
+        [beside(n, lambda f: "%.1f×, %.1f×, %.1f×" % (s[n]["processing_us"]["p50"] / f["processing_us"]["p50"],
+                                                     s[n]["processing_us"]["p99"] / f["processing_us"]["p99"],
+                                                     s[n]["cpu_percent"] / f["cpu_percent"])) for n, _ in COLUMNS])
     row("RSS: start -> end [MB], growth",
         ["%.1f -> %.1f, %+.2f" % (s[n]["rss_kb"][0][1] / 1024, s[n]["rss_kb"][-1][1] / 1024, s[n]["rss_growth_kb"] / 1024)
          for n, _ in COLUMNS])

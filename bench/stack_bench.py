@@ -23,6 +23,9 @@ configuration of CONFIGS runs in turn:
 - driver_100 standalone: every nodelet in a process of its own (ranger_base stays in the manager);
 - driver_100_rt: the default with walker.launch realtime_priority:=20 (SCHED_FIFO for the manager, the F/T
   receive thread one above; at normal priority, with realtime_exec's warning, where that is not permitted).
+Beside each configuration, over the same windows, runs the floor (Floor): bench/ft_relay, the same F/T-to-CAN
+work without ROS, on a simulated sensor and base of its own (namespace floor/, the same settings), so that the
+stack and the floor see the same host at the same moments and their ratio is the stack's own.
 
 RangerBase publishes base/command_timing (~publish_timing) for every 0x111 frame. A command's stamp is the
 stamp of the newest F/T sample behind it: the driver's RDT sample time, i.e. the moment the packet left the
@@ -37,7 +40,8 @@ datagram was read; built only while subscribed, so the main window does not pay 
 - base hop = first frame written - received by ranger_base;
 - delivery = datagram read by FtDriver - stamp  (the simulated sensor's sending, the loopback, the wake-up of
   the receive thread: what the stamp carries that is not the stack's processing).
-CPU is the graph processes' user+system time over the main window, in % of one core; RSS is sampled every 5 s.
+CPU is the graph processes' user+system time over the main window, in % of one core; RSS is sampled every 5 s;
+wake-ups per thread are voluntary context switches over the main window (/proc/PID/task/TID/status).
 
 Usage: bench/stack_bench.py [--seconds 60] [--json FILE]     (run from scripts/bench.sh)
 """
@@ -76,19 +80,17 @@ LAUNCH = """<launch>
   </node>
   <param name="ranger_base/publish_timing" value="true"/>
   <param name="ranger_base/phase_lock" value="{phase_lock}"/>
-</launch>"""
-
-
-# The floor's run: the same two simulators on the same settings, and bench/ft_relay (no ROS) in the stack's place.
-FLOOR_LAUNCH = """<launch>
-  <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor" launch-prefix="nice -n 10">
-    <param name="rate" value="1000"/><param name="records_per_packet" value="1"/>
-    <param name="port" value="{rdt}"/><param name="http_port" value="{http}"/>
-    <rosparam param="wrench">[15.0, 0.0, 0.0, 0.0, 0.0, 0.3]</rosparam>
-  </node>
-  <node pkg="nodelet" type="nodelet" name="sim_base" args="standalone fuzzy_walker/SimRangerBase" launch-prefix="nice -n 10">
-    <param name="interface" value="unix"/><param name="unix_wire" value="{wire}"/>
-  </node>
+  <!-- the floor beside the stack (Floor): the same two simulators on the same settings, for bench/ft_relay -->
+  <group ns="floor">
+    <node pkg="fuzzy_walker" type="sim_ft_sensor" name="sim_ft_sensor" launch-prefix="nice -n 10">
+      <param name="rate" value="1000"/><param name="records_per_packet" value="1"/>
+      <param name="port" value="{floor_rdt}"/><param name="http_port" value="{floor_http}"/>
+      <rosparam param="wrench">[15.0, 0.0, 0.0, 0.0, 0.0, 0.3]</rosparam>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="sim_base" args="standalone fuzzy_walker/SimRangerBase" launch-prefix="nice -n 10">
+      <param name="interface" value="unix"/><param name="unix_wire" value="{floor_wire}"/>
+    </node>
+  </group>
 </launch>"""
 
 
@@ -206,11 +208,10 @@ CONFIGS = {"old": (False, False, 0.0, True), "driver": (False, True, 0.0, True),
            "driver_100_own_threads": (False, True, 100.0, True, 0, True, ""),
            "driver_100_standalone": (True, True, 100.0, True),
            "driver_100_rt": (False, True, 100.0, True, 20)}
-FLOOR = "floor"  # bench/ft_relay in the stack's place (run_floor), run right before the default
-BENCH_WRENCH = [15.0, 0.0, 0.0, 0.0, 0.0, 0.3]  # [N, N m] the simulated sensor's wrench (LAUNCH, FLOOR_LAUNCH)
-# The floor right before the default, and standalone right after it: the two ratios' pairs are a few minutes apart,
-# not a quarter of an hour of a shared host's changing load.
-ORDER = [FLOOR, "driver_100", "driver_100_standalone", "old", "driver", "driver_100_nocoalesce", "driver_100_free",
+BENCH_WRENCH = [15.0, 0.0, 0.0, 0.0, 0.0, 0.3]  # [N, N m] the simulated sensors' wrench (LAUNCH)
+# Standalone right after the default: the one ratio between two runs compares windows two minutes apart, not a
+# quarter of an hour of a shared host's changing load (the floor runs beside every configuration).
+ORDER = ["driver_100", "driver_100_standalone", "old", "driver", "driver_100_nocoalesce", "driver_100_free",
          "driver_100_own_threads", "driver_100_rt"]
 PROBE_SECONDS = 30.0  # 1,500 commands: a p99 from the 15th-worst, not the 8th (it moved by half between runs at 15 s)
 
@@ -220,8 +221,10 @@ def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
+    floor = Floor(free_port(socket.SOCK_DGRAM), free_port(), "bench_floor_%d_%d" % (os.getpid(), port), log)
     with tempfile.NamedTemporaryFile("w", suffix=".launch", delete=False) as f:
-        f.write(LAUNCH.format(rdt=free_port(socket.SOCK_DGRAM), http=free_port(),
+        f.write(LAUNCH.format(floor_rdt=floor.rdt, floor_http=floor.http, floor_wire=floor.wire,
+                              rdt=free_port(socket.SOCK_DGRAM), http=free_port(),
                               standalone="true" if standalone else "false", handle_rate=handle_rate,
                               in_driver="true" if in_driver else "false",
                               phase_lock="true" if phase_lock else "false",
@@ -232,8 +235,12 @@ def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority
     proc = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
                             stderr=subprocess.STDOUT, start_new_session=True)
     try:
-        return measure(proc, seconds)
+        floor.start()
+        res = measure(proc, seconds, floor)
+        res["floor"] = floor.finish()
+        return res
     finally:
+        floor.kill()
         os.killpg(proc.pid, signal.SIGINT)  # roslaunch's session: everything it started, nothing else
         try:
             proc.wait(30)
@@ -254,7 +261,7 @@ def below_the_stack():
             pass  # a thread that ended meanwhile
 
 
-def measure(proc, seconds):
+def measure(proc, seconds, floor):
     import rosgraph
     import rospy
     from fuzzy_walker.msg import CommandTiming, Keypoint3D, SampleReceipts, Skeleton
@@ -296,6 +303,7 @@ def measure(proc, seconds):
     c0 = {p: cpu_ticks(p) for p in pids}
     th0 = thread_counters(pids)
     steal0 = steal_seconds()
+    floor.begin_main()
     w0 = time.monotonic()
     rss = [(0.0, sum(rss_kb(p) for p in pids))]
     while time.monotonic() - w0 < seconds:
@@ -304,6 +312,7 @@ def measure(proc, seconds):
     wall = time.monotonic() - w0
     cpu = sum(cpu_ticks(p) - c0[p] for p in pids) / os.sysconf("SC_CLK_TCK") / wall * 100.0
     threads = thread_rates(th0, thread_counters(pids), wall)
+    floor.end_main()
     steal = steal_seconds() - steal0
     frames = list(timings)
     # probe window: the datagram times of every sample, to take the stack's own processing apart
@@ -313,7 +322,9 @@ def measure(proc, seconds):
                              queue_size=50, tcp_nodelay=True)
     time.sleep(2.0)
     timings.clear()
+    floor.begin_probe()
     time.sleep(PROBE_SECONDS)
+    floor.end_probe()
     probed = list(timings)
     time.sleep(1.0)  # the batch holding the window's last commands (out at most 0.5 s later)
     probe.unregister()
@@ -406,87 +417,72 @@ def arm_if_needed(timeout=30.0):
     raise RuntimeError("stack_bench: could not arm (%s)" % why)
 
 
-def run_floor(seconds=60.0, log=None):
-    """The floor column: bench/ft_relay (FW_BENCH_RELAY) on the same simulators and input, timed like the stack
-    (warm-up, the main window for CPU and the command age, the probe window for the processing). Its figures come
-    from its own records: the same clocks and the same points of the path as the stack's (ft_relay.cpp)."""
-    relay_bin = os.environ["FW_BENCH_RELAY"]
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
-    rdt, http = free_port(socket.SOCK_DGRAM), free_port()
-    wire = "bench_%d_%d" % (os.getpid(), port)
-    with tempfile.NamedTemporaryFile("w", suffix=".launch", delete=False) as f:
-        f.write(FLOOR_LAUNCH.format(rdt=rdt, http=http, wire=wire))
-        launch_file = f.name
-    out = tempfile.NamedTemporaryFile(suffix=".txt", delete=False).name
-    sims = subprocess.Popen(["roslaunch", "--port", str(port), launch_file], env=env, stdout=log,
-                            stderr=subprocess.STDOUT, start_new_session=True)
-    relay = None
-    try:
-        import rosgraph
-        t0 = time.monotonic()
-        os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
-        while not rosgraph.is_master_online():
-            if time.monotonic() - t0 > 30:
-                raise RuntimeError("no ROS master")
-            time.sleep(0.2)
-        relay = subprocess.Popen([relay_bin, "--port", str(rdt), "--calibration-url",
-                                  "http://127.0.0.1:%d/netftcalapi.xml" % http, "--wire", wire, "--out", out],
-                                 stdout=log, stderr=log)
-        # warm-up as the stack's: the simulators up, the calibration fetched, the stream started, then 3 s
-        time.sleep(8.0)
-        if relay.poll() is not None:
-            raise RuntimeError("ft_relay exited with %d" % relay.returncode)
-        pids = [relay.pid]
-        c0 = cpu_ticks(relay.pid)
-        th0 = thread_counters(pids)
-        steal0 = steal_seconds()
-        w0 = time.monotonic()
-        rss = [(0.0, rss_kb(relay.pid))]
-        while time.monotonic() - w0 < seconds:
-            time.sleep(5.0)
-            rss.append((time.monotonic() - w0, rss_kb(relay.pid)))
-        w1 = time.monotonic()
-        wall = w1 - w0
-        cpu = (cpu_ticks(relay.pid) - c0) / os.sysconf("SC_CLK_TCK") / wall * 100.0
-        threads = thread_rates(th0, thread_counters(pids), wall)
-        steal = steal_seconds() - steal0
-        time.sleep(2.0)
-        p0 = time.monotonic()
-        time.sleep(PROBE_SECONDS)
-        p1 = time.monotonic()
-        relay.send_signal(signal.SIGTERM)
-        if relay.wait(30) != 0:
-            raise RuntimeError("ft_relay exited with %d" % relay.returncode)
-        rec = np.loadtxt(out, ndmin=2)
-    finally:
-        if relay is not None and relay.poll() is None:
-            relay.kill()
-            relay.wait()
-        os.killpg(sims.pid, signal.SIGINT)
-        try:
-            sims.wait(30)
-        except subprocess.TimeoutExpired:
-            os.killpg(sims.pid, signal.SIGKILL)
-            sims.wait()
-        os.unlink(launch_file)
-        if os.path.exists(out):
-            os.unlink(out)
-    stamp, read, ready, written, mono = rec.T if len(rec) else [np.zeros(0)] * 5
-    main_w = (mono >= w0) & (mono <= w1)
-    probe_w = (mono >= p0) & (mono <= p1)
-    pct = lambda x: {"p50": float(np.percentile(x, 50)), "p99": float(np.percentile(x, 99)),  # noqa: E731
-                     "max": float(np.max(x)), "n": int(len(x))} if len(x) else None
-    us = lambda x: np.asarray(x) * 1e6  # noqa: E731
-    frames = int(main_w.sum())
-    return {"path_a_us": pct(us(ready - stamp)[main_w]), "path_b_us": pct(us(written - stamp)[main_w]),
-            "command_age_us": pct(us(written - stamp)[main_w]), "cpu_percent": cpu,
-            "processing_us": pct(us(ready - read)[probe_w]), "base_hop_us": pct(us(written - ready)[probe_w]),
-            "delivery_us": pct(us(read - stamp)[probe_w]), "probe_commands": int(probe_w.sum()),
-            "probe_path_a_us": pct(us(ready - stamp)[probe_w]),
-            "processes": 1, "rss_kb": rss, "rss_growth_kb": rss[-1][1] - rss[1][1] if len(rss) > 1 else 0,
-            "frames": frames, "frame_rate_hz": frames / wall, "realtime_processes": 0, "threads": threads,
-            "steal_s": steal}
+class Floor:
+    """The floor beside a configuration: bench/ft_relay (FW_BENCH_RELAY) on simulators of its own (LAUNCH's
+    namespace floor/, the same settings as the stack's), running over the same windows as the stack, so that both
+    see the same host at the same moments. Its figures come from its own records, taken at the same points of
+    the path on the same clocks as the stack's (bench/ft_relay.cpp, doc/performance.md)."""
+
+    def __init__(self, rdt, http, wire, log):
+        self.rdt, self.http, self.wire, self.log = rdt, http, wire, log
+        self.out = tempfile.NamedTemporaryFile(suffix=".txt", delete=False).name
+        self.proc = None
+
+    def start(self):
+        self.proc = subprocess.Popen([os.environ["FW_BENCH_RELAY"], "--port", str(self.rdt), "--calibration-url",
+                                      "http://127.0.0.1:%d/netftcalapi.xml" % self.http, "--wire", self.wire,
+                                      "--out", self.out], stdout=self.log, stderr=self.log)
+
+    def alive(self):
+        if self.proc.poll() is not None:
+            raise RuntimeError("ft_relay exited with %d" % self.proc.returncode)
+
+    def begin_main(self):
+        self.alive()
+        self.c0, self.th0, self.rss = cpu_ticks(self.proc.pid), thread_counters([self.proc.pid]), rss_kb(self.proc.pid)
+        self.w0 = time.monotonic()
+
+    def end_main(self):
+        self.w1 = time.monotonic()
+        wall = self.w1 - self.w0
+        self.cpu = (cpu_ticks(self.proc.pid) - self.c0) / os.sysconf("SC_CLK_TCK") / wall * 100.0
+        self.threads = thread_rates(self.th0, thread_counters([self.proc.pid]), wall)
+        self.rss = [(0.0, self.rss), (wall, rss_kb(self.proc.pid))]
+
+    def begin_probe(self):
+        self.p0 = time.monotonic()
+
+    def end_probe(self):
+        self.p1 = time.monotonic()
+
+    def finish(self):
+        """Ends the relay and returns its figures in the stack's keys."""
+        self.alive()
+        self.proc.send_signal(signal.SIGTERM)
+        if self.proc.wait(30) != 0:
+            raise RuntimeError("ft_relay exited with %d" % self.proc.returncode)
+        rec = np.loadtxt(self.out, ndmin=2)
+        stamp, read, ready, written, mono = rec.T if len(rec) else [np.zeros(0)] * 5
+        main_w = (mono >= self.w0) & (mono <= self.w1)
+        probe_w = (mono >= self.p0) & (mono <= self.p1)
+        pct = lambda x: {"p50": float(np.percentile(x, 50)), "p99": float(np.percentile(x, 99)),  # noqa: E731
+                         "max": float(np.max(x)), "n": int(len(x))} if len(x) else None
+        us = lambda x, w: (np.asarray(x) * 1e6)[w]  # noqa: E731
+        frames = int(main_w.sum())
+        return {"path_a_us": pct(us(ready - stamp, main_w)), "path_b_us": pct(us(written - stamp, main_w)),
+                "command_age_us": pct(us(written - stamp, main_w)), "cpu_percent": self.cpu,
+                "processing_us": pct(us(ready - read, probe_w)), "base_hop_us": pct(us(written - ready, probe_w)),
+                "delivery_us": pct(us(read - stamp, probe_w)), "probe_commands": int(probe_w.sum()),
+                "probe_path_a_us": pct(us(ready - stamp, probe_w)), "processes": 1, "rss_kb": self.rss,
+                "rss_growth_kb": self.rss[-1][1] - self.rss[0][1], "frames": frames,
+                "frame_rate_hz": frames / (self.w1 - self.w0), "realtime_processes": 0, "threads": self.threads}
+
+    def kill(self):
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        if os.path.exists(self.out):
+            os.unlink(self.out)
 
 
 def main():
@@ -519,9 +515,6 @@ if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[1] == "--child":
         name = sys.argv[2]
         secs = float(sys.argv[4])
-        if name == FLOOR:
-            print(json.dumps(run_floor(seconds=secs, log=sys.stderr)))
-        else:
-            print(json.dumps(run_config(*CONFIGS[name], seconds=secs, log=sys.stderr)))
+        print(json.dumps(run_config(*CONFIGS[name], seconds=secs, log=sys.stderr)))
     else:
         main()
