@@ -35,7 +35,7 @@ Units: s, deg, N m, rad/s, m/s.
 import math
 
 import numpy as np
-from scipy import stats as _scipy_stats  # p-values only; the statistics themselves are computed here
+from scipy import stats
 
 GRID_RATE = 50.0  # [Hz]
 WINDOW = 60  # samples, the paper's moving-average window
@@ -55,7 +55,7 @@ class AnalysisError(Exception):
     """The recording cannot give what was asked; the message says why."""
 
 
-# ------------------------------------------------------------------ statistics (checked against scipy in tests)
+# ------------------------------------------------------------------ statistics
 
 def moving_average(x, window=WINDOW):
     """Centred moving average; returns the len(x) - window + 1 full-window values (no edge padding)."""
@@ -67,29 +67,28 @@ def moving_average(x, window=WINDOW):
 
 
 def pearson(x, y):
+    """Pearson's r of two equal series of at least 3 samples (scipy.stats.pearsonr); NaN when either series is
+    constant, where r is not defined."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
     if len(x) != len(y) or len(x) < 3:
         raise ValueError("pearson: need two equal series of at least 3 samples")
-    dx, dy = x - x.mean(), y - y.mean()
-    den = math.sqrt(float(dx @ dx) * float(dy @ dy))
-    if den == 0.0:
+    if np.ptp(x) == 0.0 or np.ptp(y) == 0.0:
         return float("nan")
-    return float(np.clip(dx @ dy / den, -1.0, 1.0))
+    return float(stats.pearsonr(x, y)[0])
 
 
 def paired_t(a, b):
-    """Paired t-test of a - b: (t statistic, two-sided p, degrees of freedom)."""
+    """Paired t-test of a - b (scipy.stats.ttest_rel): (t statistic, two-sided p, degrees of freedom). Differences
+    that are all the same have no spread: t is infinite with p 0 when they are not zero, both NaN when they are."""
     d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
     n = len(d)
     if n < 2:
         raise ValueError("paired t-test: need at least 2 pairs")
-    sd = float(np.std(d, ddof=1))
-    if sd == 0.0:
-        return (float("inf") if d.mean() != 0 else float("nan")), (0.0 if d.mean() != 0 else float("nan")), n - 1
-    t = float(d.mean() / (sd / math.sqrt(n)))
-    p = float(2.0 * _scipy_stats.t.sf(abs(t), n - 1))
-    return t, p, n - 1
+    if np.ptp(d) == 0.0:
+        return (float("inf") if d[0] != 0 else float("nan")), (0.0 if d[0] != 0 else float("nan")), n - 1
+    t, p = stats.ttest_rel(a, b)[:2]
+    return float(t), float(p), n - 1
 
 
 def mean_sd(x):

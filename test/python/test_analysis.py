@@ -1,4 +1,4 @@
-"""The Experiment-1 analysis: statistics against scipy, the pipeline on a synthetic session with known answers,
+"""The Experiment-1 analysis: the statistics' contracts, the pipeline on a synthetic session with known answers,
 and the `calibrate` tool on rosbags (refusals, read-only input)."""
 import hashlib
 import math
@@ -15,7 +15,7 @@ from fuzzy_walker import analysis
 RNG = np.random.default_rng(11)
 
 
-# ------------------------------------------------------------------ statistics vs scipy / numpy
+# ------------------------------------------------------------------ statistics
 
 @pytest.mark.parametrize("n,window", [(200, 60), (60, 60), (500, 1), (1000, 7)])
 def test_moving_average_matches_convolution(n, window):
@@ -45,11 +45,12 @@ def test_centred_average_skips_gaps_and_refuses_mostly_empty_windows():
             assert np.isnan(out[i])
 
 
-@pytest.mark.parametrize("rho", [0.0, 0.5, 0.9, -0.7])
-def test_pearson_matches_scipy(rho):
-    x = RNG.normal(size=500)
-    y = rho * x + math.sqrt(1 - rho * rho) * RNG.normal(size=500)
-    assert analysis.pearson(x, y) == pytest.approx(stats.pearsonr(x, y)[0], abs=1e-12)
+def test_pearson_is_the_correlation_of_the_two_series():
+    x = np.arange(10.0)
+    assert analysis.pearson(x, 3.0 * x - 2.0) == pytest.approx(1.0)
+    assert analysis.pearson(x, -0.5 * x) == pytest.approx(-1.0)
+    # dx = (-1, 0, 1), dy = (-4/3, -1/3, 5/3): r = 3 / sqrt(2 * 42/9)
+    assert analysis.pearson([1, 2, 3], [1, 2, 4]) == pytest.approx(3.0 / math.sqrt(2.0 * 42.0 / 9.0))
 
 
 def test_pearson_rejects_bad_input():
@@ -58,15 +59,20 @@ def test_pearson_rejects_bad_input():
     assert math.isnan(analysis.pearson([1, 1, 1], [1, 2, 3]))
 
 
-@pytest.mark.parametrize("shift,n", [(0.0, 50), (0.3, 20), (-1.0, 300), (2.0, 3)])
-def test_paired_t_matches_scipy(shift, n):
-    a = RNG.normal(size=n)
-    b = a + shift + RNG.normal(scale=0.8, size=n)
-    t, p, df = analysis.paired_t(a, b)
-    ref = stats.ttest_rel(a, b)
-    assert t == pytest.approx(ref.statistic, rel=1e-10)
-    assert p == pytest.approx(ref.pvalue, rel=1e-8)
-    assert df == n - 1
+def test_paired_t_tests_the_differences_a_minus_b():
+    # d = a - b = (-1, 0, -1, 1, -1): mean -0.4, sd sqrt(0.8), so t = -0.4 / (sqrt(0.8) / sqrt(5)) = -1, df 4,
+    # and the two-sided p is twice the t distribution's tail beyond 1 with 4 degrees of freedom
+    t, p, df = analysis.paired_t([1, 2, 3, 4, 5], [2, 2, 4, 3, 6])
+    assert t == pytest.approx(-1.0) and df == 4
+    assert p == pytest.approx(2.0 * stats.t.sf(1.0, 4))
+    t_swapped, p_swapped, _ = analysis.paired_t([2, 2, 4, 3, 6], [1, 2, 3, 4, 5])
+    assert t_swapped == pytest.approx(1.0) and p_swapped == pytest.approx(p)
+    with pytest.raises(ValueError):
+        analysis.paired_t([1.0], [2.0])
+    # differences without spread: certain when not zero, undefined when zero
+    assert analysis.paired_t([2, 3, 4], [1, 2, 3]) == (float("inf"), 0.0, 2)
+    t0, p0, _ = analysis.paired_t([1, 2, 3], [1, 2, 3])
+    assert math.isnan(t0) and math.isnan(p0)
 
 
 def test_mean_sd_is_sample_sd():
