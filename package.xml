@@ -49,6 +49,7 @@
 
   <!-- the Python package: tools (preflight, calibrate), the simulated trials, their analysis and report -->
   <exec_depend>rospy</exec_depend>
+  <exec_depend>rosgraph</exec_depend>   <!-- the tools ask the master which nodes are up and who subscribes -->
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rosbash</exec_depend>
