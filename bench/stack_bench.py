@@ -196,8 +196,8 @@ def below_the_stack():
 def measure(proc, seconds):
     import rosgraph
     import rospy
-    from fuzzy_walker.msg import CommandTiming, Keypoint3D, SampleReceipts, Skeleton
-    from fuzzy_walker.sim.skeleton import body18
+    from fuzzy_walker.msg import CommandTiming, SampleReceipts, Skeleton
+    from fuzzy_walker.sim.skeleton import body18, skeleton_message
 
     t0 = time.monotonic()
     while not rosgraph.is_master_online():
@@ -211,16 +211,7 @@ def measure(proc, seconds):
     joints = body18(27.0)
 
     def skeleton(_):
-        m = Skeleton()
-        m.header.stamp = rospy.Time.now()
-        m.header.frame_id = "base_link"
-        m.track_id = 1
-        for j in range(18):
-            k = Keypoint3D()
-            k.position.x, k.position.y, k.position.z = (float(v) for v in joints[j])
-            k.confidence, k.valid = 0.9, True
-            m.keypoints[j] = k
-        skel_pub.publish(m)
+        skel_pub.publish(skeleton_message(joints, rospy.Time.now(), "base_link"))
 
     timer = rospy.Timer(rospy.Duration(1.0 / 30.0), skeleton)
     below_the_stack()

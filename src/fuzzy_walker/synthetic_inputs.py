@@ -11,12 +11,11 @@ master (fuzzy_walker.synthetic_guard).
 """
 import rospy
 import tf2_ros
-from geometry_msgs.msg import PointStamped, WrenchStamped
+from geometry_msgs.msg import WrenchStamped
 from std_msgs.msg import Bool, String
-from fuzzy_walker.msg import Keypoint3D, Skeleton
-import tf2_geometry_msgs  # noqa: F401  (registers PointStamped with tf2)
+from fuzzy_walker.msg import Skeleton
 
-from fuzzy_walker.sim.skeleton import body18
+from fuzzy_walker.sim.skeleton import body18, in_frame, skeleton_message
 from fuzzy_walker.synthetic_guard import SyntheticSourceGuard
 
 SCENARIOS = ("left", "straight", "right", "idle")
@@ -92,19 +91,8 @@ def main():
             t = buf.lookup_transform(camera_frame, "base_link", rospy.Time(0))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return
-        pose = body18(angle[scenario], side=side)
-        msg = Skeleton()
-        msg.header.stamp = rospy.Time.now()
-        msg.header.frame_id = camera_frame
-        msg.track_id = 1
-        for j in range(18):
-            p = PointStamped()
-            p.point.x, p.point.y, p.point.z = pose[j]
-            k = Keypoint3D()
-            k.position = tf2_geometry_msgs.do_transform_point(p, t).point
-            k.confidence = 0.95
-            k.valid = True
-            msg.keypoints[j] = k
+        joints = in_frame(body18(angle[scenario], side=side), t.transform)
+        msg = skeleton_message(joints, rospy.Time.now(), camera_frame, confidence=0.95)
         publish(skel_pub, msg)
 
     rospy.Timer(rospy.Duration(1.0 / ft_rate), publish_wrench)

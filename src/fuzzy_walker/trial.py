@@ -41,8 +41,9 @@ from fuzzy_walker import analysis, controls, report
 from fuzzy_walker.paths import package_file
 from fuzzy_walker.sim import model
 from fuzzy_walker.sim.camera import SimCamera
-from fuzzy_walker.sim.skeleton import body18
+from fuzzy_walker.sim.skeleton import body18, in_frame, skeleton_message
 
+CAMERA_FRAME = "zed2i_left_camera_frame"  # the frame the camera path publishes skeletons in (walker.urdf)
 DT = 0.01  # [s] simulated-clock step: 100 Hz ticks drive the 50 Hz timers of the graph
 # The clock waits for the graph: it does not run more than GRAPH_LAG [s, simulated] past the newest handle sample
 # the graph has published (ft/handle's stamp), for up to GRAPH_WAIT [s, wall] per tick. A loaded machine that
@@ -206,7 +207,7 @@ class Runner:
         warnings.filterwarnings("ignore", message="The publisher should be created with an explicit keyword",
                                 category=SyntaxWarning)  # queue_size=None is meant: see below
         self.rospy, self.args, self.out, self.env = rospy, args, out, env
-        self.Clock, self.WrenchStamped, self.Skeleton, self.SimUser = Clock, WrenchStamped, Skeleton, SimUser
+        self.Clock, self.WrenchStamped, self.SimUser = Clock, WrenchStamped, SimUser
         rospy.init_node("trial_runner", disable_signals=True)
         # the virtual user and camera are synthetic sources: they never drive a real base
         from fuzzy_walker.synthetic_guard import SyntheticSourceGuard
@@ -289,34 +290,15 @@ class Runner:
             self.publish_skeleton(stamp, joints)
 
     def publish_skeleton(self, stamp, joints):
-        from fuzzy_walker.msg import Keypoint3D
         if not self.guard.allowed():
             return
         if self.cam_tf is None:
             try:
-                tr = self.tf.lookup_transform("zed2i_left_camera_frame", "base_link", self.rospy.Time(0))
+                self.cam_tf = self.tf.lookup_transform(CAMERA_FRAME, "base_link", self.rospy.Time(0)).transform
             except Exception:
                 return
-            q = tr.transform.rotation
-            x, y, z, w = q.x, q.y, q.z, q.w
-            R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                          [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                          [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-            tv = tr.transform.translation
-            self.cam_tf = (R, np.array([tv.x, tv.y, tv.z]))
-        R, tv = self.cam_tf
-        pts = joints @ R.T + tv
-        m = self.Skeleton()
-        m.header.stamp = self.rospy.Time.from_sec(stamp)
-        m.header.frame_id = "zed2i_left_camera_frame"
-        m.track_id = 1
-        for j in range(18):
-            k = Keypoint3D()
-            k.position.x, k.position.y, k.position.z = (float(v) for v in pts[j])
-            k.confidence = 0.9
-            k.valid = True
-            m.keypoints[j] = k
-        self.skel_pub.publish(m)
+        self.skel_pub.publish(skeleton_message(in_frame(joints, self.cam_tf), self.rospy.Time.from_sec(stamp),
+                                               CAMERA_FRAME))
 
     def reset_adaptation(self):
         """The fuzzy controller's abduction terms back to its calibration (FuzzyController reset_adaptation)."""

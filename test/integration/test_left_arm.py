@@ -7,14 +7,13 @@ import math
 import sys
 import unittest
 
-import numpy as np
 import rospy
 import rostest
 import tf2_ros
-from fuzzy_walker.msg import Abduction, CanFrame, Keypoint3D, Skeleton
+from fuzzy_walker.msg import Abduction, CanFrame, Skeleton
 from geometry_msgs.msg import TwistStamped, WrenchStamped
 
-from fuzzy_walker.sim.skeleton import abduction_of, body18
+from fuzzy_walker.sim.skeleton import abduction_of, body18, in_frame, skeleton_message
 from walker_test_util import Collector, settle, wait_for_subscriber
 
 FRAME = "zed2i_left_camera_frame"
@@ -37,21 +36,8 @@ class LeftArm(unittest.TestCase):
             t = self.tf.lookup_transform(FRAME, "base_link", rospy.Time(0))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return
-        q, p = t.transform.rotation, t.transform.translation
-        x, y, z, w = q.x, q.y, q.z, q.w
-        r = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-        pts = body18(self.angle, side="left") @ r.T + np.array([p.x, p.y, p.z])
-        m = Skeleton()
-        m.header.stamp = rospy.Time.now()
-        m.header.frame_id = FRAME
-        m.track_id = 1
-        for j in range(18):
-            k = Keypoint3D()
-            k.position.x, k.position.y, k.position.z = (float(v) for v in pts[j])
-            k.confidence, k.valid = 0.9, True
-            m.keypoints[j] = k
+        joints = in_frame(body18(self.angle, side="left"), t.transform)
+        m = skeleton_message(joints, rospy.Time.now(), FRAME)
         self.skel_pub.publish(m)
 
     def push(self, force, torque):

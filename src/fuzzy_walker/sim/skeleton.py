@@ -1,8 +1,10 @@
-"""BODY_18 joint positions of a user standing behind the walker, ROS-free.
+"""BODY_18 joint positions of a user standing behind the walker, and the Skeleton message they make.
 
 Walker frame (base_link): x forward, y left, z up, metres. The user stands `behind` metres behind base_link; the
 working arm's shoulder abduction (the angle between shoulder->elbow and shoulder->hip, as the estimator computes
 it) is set exactly, its forearm reaches forward to the handle, and the other (impaired) arm hangs by the side.
+The geometry is ROS-free; skeleton_message() is the one place a synthetic skeleton becomes a message (the trials'
+camera, the demo's inputs, the left-arm rostest, the stack bench).
 """
 import math
 
@@ -68,3 +70,28 @@ def abduction_of(joints, side="right"):
     h = joints[h] - joints[s]
     c = float(a @ h / (np.linalg.norm(a) * np.linalg.norm(h)))
     return math.degrees(math.acos(max(-1.0, min(1.0, c))))
+
+
+def in_frame(joints, transform):
+    """joints (N x 3 [m], walker frame) moved by `transform` (a geometry_msgs/Transform, e.g. tf's base_link ->
+    camera frame lookup): the same points given in the transform's target frame."""
+    from scipy.spatial.transform import Rotation
+    q, t = transform.rotation, transform.translation
+    return Rotation.from_quat([q.x, q.y, q.z, q.w]).apply(np.asarray(joints, dtype=float)) + np.array([t.x, t.y, t.z])
+
+
+def skeleton_message(joints, stamp, frame_id, confidence=0.9):
+    """A fuzzy_walker/Skeleton of one tracked person (track 1) whose 18 joints [m, in frame_id] are all valid with
+    `confidence`, as a camera path publishes it on body/skeleton_raw. The message import waits for the call, so
+    the geometry above stays usable without ROS."""
+    from fuzzy_walker.msg import Keypoint3D, Skeleton
+    m = Skeleton()
+    m.header.stamp = stamp
+    m.header.frame_id = frame_id
+    m.track_id = 1
+    for j, p in enumerate(np.asarray(joints, dtype=float)):
+        k = Keypoint3D()
+        k.position.x, k.position.y, k.position.z = (float(v) for v in p)
+        k.confidence, k.valid = confidence, True
+        m.keypoints[j] = k
+    return m
