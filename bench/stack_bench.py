@@ -79,14 +79,6 @@ LAUNCH = """<launch>
 </launch>"""
 
 
-def free_port(kind=socket.SOCK_STREAM):
-    s = socket.socket(socket.AF_INET, kind)
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
-
-
 def descendants(pid):
     """PIDs of every process below pid (from /proc), without pid itself."""
     children = {}
@@ -156,6 +148,7 @@ PROBE_SECONDS = 30.0  # 1,500 commands: a p99 from the 15th-worst, not the 8th (
 
 def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority=0, coalesce=True,
                control_thread="fw_control", seconds=60.0, log=None):
+    from fuzzy_walker.graph import free_port
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]

@@ -37,6 +37,8 @@ import math
 import numpy as np
 from scipy import stats
 
+from fuzzy_walker import topics
+
 GRID_RATE = 50.0  # [Hz]
 WINDOW = 60  # samples, the paper's moving-average window
 
@@ -431,9 +433,6 @@ def profile_yaml(prof, source, width_rule="paper"):
 
 # ------------------------------------------------------------------ bags
 
-TOPICS = {"abduction": "/intent/abduction", "handle": "/ft/handle", "odom": "/base/odom"}
-
-
 def read_bag(path, extra=()):
     """The analysis inputs from a bag (read-only), keyed as analyse() wants, plus raw messages of `extra`
     topics as (bag time, message) lists. Raises AnalysisError naming any missing topic."""
@@ -441,25 +440,25 @@ def read_bag(path, extra=()):
 
     with rosbag.Bag(path, "r") as bag:
         info = bag.get_type_and_topic_info().topics
-        missing = [t for t in TOPICS.values() if t not in info or info[t].message_count == 0]
+        missing = [t for t in topics.ANALYSIS.values() if t not in info or info[t].message_count == 0]
         if missing:
             raise AnalysisError("%s lacks the topic(s) %s (needs %s); was it recorded from the walker graph?"
-                                % (path, ", ".join(missing), ", ".join(TOPICS.values())))
+                                % (path, ", ".join(missing), ", ".join(topics.ANALYSIS.values())))
         s = {k: ([], []) for k in ("angle", "torque", "grip", "speed", "yaw_rate")}
         raw = {t: [] for t in extra}
-        for topic, msg, t in bag.read_messages(topics=list(TOPICS.values()) + list(extra)):
-            if topic == TOPICS["abduction"]:
+        for topic, msg, t in bag.read_messages(topics=list(topics.ANALYSIS.values()) + list(extra)):
+            if topic == topics.ANALYSIS["abduction"]:
                 if msg.valid and math.isfinite(msg.angle_raw_deg):
                     s["angle"][0].append(msg.header.stamp.to_sec())
                     s["angle"][1].append(msg.angle_raw_deg)
-            elif topic == TOPICS["handle"]:
+            elif topic == topics.HANDLE:
                 if math.isfinite(msg.yaw_torque):
                     s["torque"][0].append(msg.header.stamp.to_sec())
                     s["torque"][1].append(msg.yaw_torque)
                 if math.isfinite(msg.grip_torque):
                     s["grip"][0].append(msg.header.stamp.to_sec())
                     s["grip"][1].append(msg.grip_torque)
-            elif topic == TOPICS["odom"]:
+            elif topic == topics.ODOM:
                 if not (math.isfinite(msg.twist.twist.linear.x) and math.isfinite(msg.twist.twist.angular.z)):
                     continue
                 st = msg.header.stamp.to_sec()

@@ -20,385 +20,47 @@ Exit status: 0 done (or quit between trials), 2 bad usage, 3 the calibration ref
 130 interrupted (the trial under way is marked and comes again on --resume).
 """
 import argparse
-import ctypes
-import datetime
 import json
 import math
 import os
 import re
-import select
-import shlex
-import signal
-import subprocess
 import sys
-import termios
-import threading
 import time
-import tty
 
-import numpy as np
+from fuzzy_walker import analysis, graph, report, topics, walker_client
+from fuzzy_walker.controllers import CONVENTIONAL, fuzzy_params
+from fuzzy_walker.keys import Quit, ScriptKeys, TerminalKeys
+from fuzzy_walker.manifest import CONTROLLERS, Manifest
+from fuzzy_walker.recording import ROSBAG_FLOOR_MB, Recorder
+from fuzzy_walker.runfolder import RecordingFailed, free_mb, new_run_folder, write_atomic
 
-from fuzzy_walker import analysis, controls, report
-
-VERSION = 1
 TASK_NAMES = {"S": "straight 5 m", "SL": "straight 4 m then left turn", "SR": "straight 4 m then right turn"}
-CONTROLLERS = {"CC": "conventional controller", "PC": "fuzzy controller"}
-# what the analysis and the report read, the commands and the states; skeletons only on request (privacy)
-TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/cmd/vel", "/controller/state",
-          "/safety/state", "/session/event"]
-SKELETON_TOPICS = ["/body/skeleton"]
 PARTICIPANT = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]{0,31}$")
 EXIT_OK, EXIT_USAGE, EXIT_REFUSED, EXIT_RECORDING, EXIT_GRAPH, EXIT_INTERRUPTED = 0, 2, 3, 4, 5, 130
-FINAL = ("done", "discarded")
-# rosbag record (ROS 1) closes its bag and exits when less than 1 GiB (1073.7 MB) is free (recorder.cpp
-# checkDisk): the session's own floor lies above that, so the session stops a trial and says why first
-ROSBAG_FLOOR_MB = 1100
-DEFAULT_MIN_FREE_MB = 2000  # a plan item with an attempt in one of these is settled
+DEFAULT_MIN_FREE_MB = 2000  # [MB] no trial starts, and a running one stops, below this much free disk
+END_MARK_DELIVERY = 0.3  # [s, wall] for the end mark to reach the recorder before it stops
+PREFLIGHT_TRIES = 5  # a scripted experimenter asks preflight again this often, PREFLIGHT_PAUSE [s] apart
+PREFLIGHT_PAUSE = 2.0
 
-
-class RecordingFailed(Exception):
-    """The disk or the recorder failed; what was written before stays readable."""
-
-
-class Quit(Exception):
-    """The experimenter ends the session between trials (resume later)."""
-
-
-# ------------------------------------------------------------------ the session folder
-
-def plan(tasks, reps):
-    """Every trial of the protocol in order: Experiment 1 (CC) then Experiment 2 (PC), each task x repetition."""
-    return [{"id": "e%d-%s-%d" % (exp, task, rep), "experiment": exp, "controller": ctrl, "task": task,
-             "repetition": rep}
-            for exp, ctrl in ((1, "CC"), (2, "PC")) for task in tasks for rep in range(1, reps + 1)]
-
-
-def fsync_dir(path):
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
-def write_atomic(path, text):
-    """Write then rename: a crash or a full disk leaves the previous version whole (RecordingFailed on ENOSPC and
-    the like)."""
-    tmp = path + ".tmp"
-    try:
-        with open(tmp, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-        fsync_dir(os.path.dirname(os.path.abspath(path)))
-    except OSError as e:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise RecordingFailed("cannot write %s: %s" % (path, e.strerror or e))
-
-
-class Manifest:
-    """The session's state (manifest.json), written atomically after every change of a trial's status."""
-
-    def __init__(self, folder, data):
-        self.folder, self.data = folder, data
-
-    @classmethod
-    def create(cls, folder, participant, side, tasks, reps, options):
-        data = {"version": VERSION, "participant": participant, "side": side, "tasks": tasks, "repetitions": reps,
-                "created": datetime.datetime.now().isoformat(timespec="seconds"), "options": options,
-                "plan": plan(tasks, reps), "attempts": [], "likert": {}, "calibration": None, "phase": "experiment1"}
-        m = cls(folder, data)
-        m.save()
-        return m
-
-    @classmethod
-    def load(cls, folder):
-        path = os.path.join(folder, "manifest.json")
-        with open(path) as f:
-            data = json.load(f)
-        if data.get("version") != VERSION:
-            raise ValueError("%s is not a session manifest of this version" % path)
-        return cls(folder, data)
-
-    def save(self):
-        write_atomic(os.path.join(self.folder, "manifest.json"), json.dumps(self.data, indent=1, sort_keys=True))
-
-    def attempts_of(self, item_id):
-        return [a for a in self.data["attempts"] if a["id"] == item_id]
-
-    def settled(self, item):
-        return any(a["status"] in FINAL for a in self.attempts_of(item["id"]))
-
-    def next_item(self):
-        return next((i for i in self.data["plan"] if not self.settled(i)), None)
-
-    def kept(self, experiment=None):
-        """The attempts the analysis and the report use: the kept ones, in plan order."""
-        out = []
-        for item in self.data["plan"]:
-            if experiment is not None and item["experiment"] != experiment:
-                continue
-            out += [a for a in self.attempts_of(item["id"]) if a["status"] == "done"]
-        return out
-
-    def mark_interrupted(self):
-        """Attempts a crashed or killed session left recording: marked, set aside, to be run again."""
-        n = 0
-        for a in self.data["attempts"]:
-            if a["status"] == "recording":
-                a["status"] = "interrupted"
-                a["reason"] = "the session stopped during this trial"
-                n += 1
-        if n:
-            self.save()
-        return n
-
-
-def new_folder(root, participant):
-    os.makedirs(root, exist_ok=True)
-    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
-    for i in range(100):
-        d = os.path.join(root, "%s-%s%s" % (participant, stamp, "" if i == 0 else "-%d" % i))
-        try:
-            os.mkdir(d)
-            os.mkdir(os.path.join(d, "bags"))
-            return d
-        except FileExistsError:
-            continue
-    raise RuntimeError("cannot create a session folder under %s" % root)
-
-
-def free_mb(path):
-    st = os.statvfs(path)
-    return st.f_bavail * st.f_frsize / 1e6
-
-
-# ------------------------------------------------------------------ the experimenter's keys
-
-class TerminalKeys:
-    """Single keys from the terminal, with the status line redrawn while waiting."""
-
-    def __init__(self, status):
-        self.status = status
-
-    def choose(self, prompt, options, live=True):
-        print(prompt, flush=True)
-        fd = sys.stdin.fileno()
-        old = termios.tcgetattr(fd)
-        try:
-            tty.setcbreak(fd)
-            while True:
-                if live:
-                    sys.stdout.write("\r\033[K" + self.status())
-                    sys.stdout.flush()
-                ready, _, _ = select.select([sys.stdin], [], [], 0.5)
-                if ready:
-                    key = sys.stdin.read(1).lower()
-                    if key in options:
-                        sys.stdout.write("\r\033[K")
-                        return key
-        finally:
-            termios.tcsetattr(fd, termios.TCSADRAIN, old)
-
-    def text(self, prompt):
-        return input(prompt + " ").strip()
-
-    def wait_idle(self):
-        return True
-
-
-class ScriptKeys:
-    """The same choices from a file: one key or text per line (# comments), and `wait_idle`, which waits until the
-    walker has moved and come to rest again (the scripted experimenter watching the participant finish)."""
-
-    def __init__(self, path, status, idle):
-        with open(path) as f:
-            self.lines = [l.strip() for l in f if l.strip() and not l.lstrip().startswith("#")]
-        self.pos, self.status, self.idle = 0, status, idle
-
-    def _next(self):
-        if self.pos >= len(self.lines):
-            raise Quit("the script ended")
-        line = self.lines[self.pos]
-        self.pos += 1
-        return line
-
-    def choose(self, prompt, options, live=True):
-        print(prompt, flush=True)
-        while True:
-            line = self._next()
-            if line == "wait_idle":
-                if not self.idle():
-                    raise RecordingFailed("script: the walker did not come to rest within the wait")
-                continue
-            if line.lower() in options:
-                print("  %s  [script: %s]" % (self.status(), line), flush=True)
-                return line.lower()
-            raise SystemExit("session: script line %d: %r is not one of %s" % (self.pos, line, "/".join(options)))
-
-    def text(self, prompt):
-        line = self._next()
-        print("%s %s  [script]" % (prompt, line), flush=True)
-        return "" if line == "-" else line
-
-
-# ------------------------------------------------------------------ the running graph
-
-def _die_with_parent():
-    """The recorder gets SIGINT (and closes its bag) when the session dies, even by SIGKILL or a crash."""
-    try:
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)  # PR_SET_PDEATHSIG
-    except OSError:
-        pass
-    os.setsid()
-
-
-class Graph:
-    """What the session reads from the walker graph (health, safety, abduction, controller) and writes to it."""
-
-    def __init__(self, side):
-        import rospy
-        from fuzzy_walker.msg import Abduction, ControllerState, SafetyState
-        from nav_msgs.msg import Odometry
-        from std_msgs.msg import Bool, String
-        self.rospy = rospy
-        self.lock = threading.Lock()
-        self.state = {}
-        self.side = side
-
-        def keep(key, value):
-            with self.lock:
-                self.state[key] = (time.monotonic(), value)
-        rospy.Subscriber("ft/healthy", Bool, lambda m: keep("ft", m.data), queue_size=2)
-        rospy.Subscriber("base/healthy", Bool, lambda m: keep("base", m.data), queue_size=2)
-        rospy.Subscriber("intent/abduction", Abduction, lambda m: keep("abduction", m), queue_size=5)
-        rospy.Subscriber("safety/state", SafetyState, lambda m: keep("safety", m), queue_size=5)
-        rospy.Subscriber("controller/state", ControllerState, lambda m: keep("controller", m.controller), queue_size=5)
-        rospy.Subscriber("base/odom", Odometry, lambda m: keep("odom", (m.twist.twist.linear.x, m.twist.twist.angular.z)),
-                         queue_size=5)
-        # Not latched: a latched topic hands its last message to every new subscriber, so each trial's recorder
-        # would open its bag with the previous trial's end mark. The start mark goes out once the trial's
-        # recorder is connected instead (Recorder, its `events` argument).
-        self.events = rospy.Publisher("session/event", String, queue_size=5)
-
-    def get(self, key, max_age=1.0):
-        """The newest value of `key`, or None when there is none from the last max_age seconds (wall clock)."""
-        with self.lock:
-            got = self.state.get(key)
-        return got[1] if got and time.monotonic() - got[0] <= max_age else None
-
-    def status(self):
-        def flag(v):
-            return "?" if v is None else ("ok" if v else "FAIL")
-        a = self.get("abduction")
-        cam = "?" if a is None else ("ok" if a.valid else "no arm")
-        ang = "%.1f deg" % a.angle_deg if a is not None and a.valid else "-"
-        s = self.get("safety")
-        return "F/T %s | camera %s | base %s | safety %s | abduction %s | controller %s" % (
-            flag(self.get("ft")), cam, flag(self.get("base")), s.rule if s is not None else "?", ang,
-            self.get("controller") or "?")
-
-    def publish(self, event):
-        from std_msgs.msg import String
-        self.events.publish(String(data=json.dumps(event, sort_keys=True)))
-
-    def wait_idle(self, timeout=300.0, still_for=1.0):
-        """Until the walker has moved and then stood still for still_for seconds (wall clock)."""
-        t0, moved, still_since = time.monotonic(), False, None
-        while time.monotonic() - t0 < timeout:
-            o = self.get("odom", 0.5)
-            if o is not None:
-                if abs(o[0]) > 0.05:
-                    moved, still_since = True, None
-                elif moved and abs(o[0]) < 0.01 and abs(o[1]) < 0.02:
-                    still_since = still_since or time.monotonic()
-                    if time.monotonic() - still_since >= still_for:
-                        return True
-            time.sleep(0.05)
-        return False
-
-    def wait_controller(self, name, timeout=10.0):
-        t0 = time.monotonic()
-        while time.monotonic() - t0 < timeout:
-            if self.get("controller", 0.5) == name:
-                return True
-            time.sleep(0.05)
-        return False
-
-
-class Recorder:
-    """rosbag record of one trial, stopped by its PID; the bag is closed and synced to disk before it counts."""
-
-    def __init__(self, path, topics, events=None):
-        """Starts rosbag record on `topics` and returns once the master lists it on all of them and, given the
-        session's event publisher, once that publisher has a connection to it: a mark published earlier would
-        not reach the bag."""
-        import rosgraph
-        self.path = path
-        # a name of its own per bag, so the connection to wait for is this recorder's, not the previous one's
-        # (whose socket the publisher may not have dropped yet)
-        stem = re.sub(r"[^A-Za-z0-9_]", "_", os.path.basename(path).rsplit(".bag", 1)[0])
-        self.name = "/session_recorder_" + stem
-        self.log = open(path + ".log", "w")
-        self.p = subprocess.Popen(["rosbag", "record", "-O", path, "__name:=" + self.name[1:]] + topics,
-                                  stdout=self.log, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent)
-        master = rosgraph.Master("/session")
-        t0 = time.monotonic()
-        while time.monotonic() - t0 < 20.0:
-            subs = dict(master.getSystemState()[1])
-            if all(self.name in subs.get(t, []) for t in topics) and (events is None or self.connected(events)):
-                return
-            if self.p.poll() is not None:
-                break
-            time.sleep(0.05)
-        self.stop()
-        raise RecordingFailed("rosbag record did not start (see %s.log)" % path)
-
-    def connected(self, publisher):
-        """Whether the rospy `publisher` has a live connection to this recorder (the caller id its subscriber
-        sent in the TCPROS handshake)."""
-        impl = getattr(publisher, "impl", None)
-        conns = list(getattr(impl, "connections", None) or [])
-        return any(getattr(c, "endpoint_id", None) == self.name and not getattr(c, "done", False) for c in conns)
-
-    def alive(self):
-        return self.p.poll() is None
-
-    def stop(self):
-        if self.p.poll() is None:
-            self.p.send_signal(signal.SIGINT)
-            try:
-                self.p.wait(20)
-            except subprocess.TimeoutExpired:
-                self.p.kill()
-                self.p.wait()
-        self.log.close()
-        t0 = time.monotonic()  # the recorder renames NAME.bag.active once it has closed the bag
-        while os.path.exists(self.path + ".active") and time.monotonic() - t0 < 10.0:
-            time.sleep(0.1)
-        if os.path.isfile(self.path):
-            with open(self.path, "rb") as f:
-                os.fsync(f.fileno())
-            fsync_dir(os.path.dirname(self.path))
-            return True
-        return False
-
-
-# ------------------------------------------------------------------ the session
 
 class Session:
-    def __init__(self, manifest, keys_factory, args):
-        self.m, self.args = manifest, args
+    """The protocol's steps with one participant, on the running graph, kept in the session's manifest."""
+
+    def __init__(self, manifest, keys_factory):
+        """keys_factory(monitor): the experimenter's keys, given the walker's status (walker_client.WalkerMonitor)."""
+        self.m = manifest
         self.folder = manifest.folder
         self.side = manifest.data["side"]
         import rospy
+        from std_msgs.msg import String
+        self.rospy, self.String = rospy, String
         rospy.init_node("session", anonymous=True, disable_signals=True)
-        self.graph = Graph(self.side)
-        self.keys = keys_factory(self.graph)
+        self.monitor = walker_client.WalkerMonitor()
+        # Not latched: a latched topic hands its last message to every new subscriber, so each trial's recorder
+        # would open its bag with the previous trial's end mark. The start mark goes out once the trial's
+        # recorder is connected instead (Recorder's publisher argument).
+        self.events = rospy.Publisher("session/event", String, queue_size=5)
+        self.keys = keys_factory(self.monitor)
         self.recorder = None
         self.attempt = None
 
@@ -407,29 +69,23 @@ class Session:
 
     # -------------------------------------------------------------- checks
     def check_graph(self):
-        side = self.graph.rospy.get_param("profile/side", None)
+        side = self.rospy.get_param("profile/side", None)
         if side != self.side:
             raise RuntimeError("the running graph's working arm (profile/side) is %r, this session's is %r: start "
                                "walker.launch with the participant's profile or side:=%s" % (side, self.side, self.side))
 
-    def preflight(self):
-        """`preflight` against the running graph; (passed, its output)."""
-        argv = ["rosrun", "fuzzy_walker", "preflight"] + shlex.split(self.m.data["options"].get("preflight", ""))
-        p = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        return p.returncode == 0, p.stdout
+    def publish(self, event):
+        """A mark on session/event (JSON), for the bag and the simulated participant."""
+        self.events.publish(self.String(data=json.dumps(event, sort_keys=True)))
 
     def set_controller(self, experiment):
-        if experiment == 1:  # the paper's conventional controller: the admittance law on the sensor's torque
-            controls.reconfigure({"controller": "admittance", "torque_source": "sensor", "adapt_middle": False})
-            name = "admittance"
+        """Experiment 1: the paper's conventional controller; 2: the fuzzy law with the session's profile."""
+        if experiment == 1:
+            params, law = CONVENTIONAL, "admittance"
         else:
-            prof = self.m.data["calibration"]["profile"]
-            controls.reconfigure(controls.fuzzy_params(prof))
-            name = "fuzzy"
-        if not self.graph.wait_controller(name):
-            raise RuntimeError("the controller in force is %r, not %s, after the switch"
-                               % (self.graph.get("controller"), name))
-        self.say("session: controller in force: %s" % name)
+            params, law = fuzzy_params(self.m.data["calibration"]["profile"]), "fuzzy"
+        walker_client.use_controller(params, law, self.monitor)
+        self.say("session: controller in force: %s" % law)
 
     # -------------------------------------------------------------- trials
     def run(self):
@@ -465,7 +121,6 @@ class Session:
             item["task"], TASK_NAMES[item["task"]], item["repetition"], self.m.data["repetitions"],
             CONTROLLERS[item["controller"]], item["experiment"], pos, n_exp,
             ", attempt %d" % (len(attempts) + 1) if attempts else ""))
-        scripted = isinstance(self.keys, ScriptKeys)
         while True:
             key = self.keys.choose("[s] start the trial   [q] quit (resume later)", "sq")
             if key == "q":
@@ -474,13 +129,12 @@ class Session:
             if free_mb(self.folder) < need:
                 raise RecordingFailed("%.0f MB free in %s, below --min-free-mb %d: free some space, then --resume"
                                       % (free_mb(self.folder), self.folder, need))
-            # a scripted experimenter has no eyes: it asks again a few times, as a person would after a look
-            for attempt in range(5 if scripted else 1):
-                ok, out = self.preflight()
+            for _ in range(PREFLIGHT_TRIES if self.keys.scripted else 1):
+                ok, out = walker_client.run_preflight(self.m.data["options"].get("preflight", ""))
                 if ok:
                     break
                 self.say(out.rstrip() + "\nsession: the trial cannot start while preflight fails")
-                time.sleep(2.0 if scripted else 0.0)
+                time.sleep(PREFLIGHT_PAUSE if self.keys.scripted else 0.0)
             if ok:
                 break
         self.record(item, len(attempts) + 1)
@@ -488,10 +142,10 @@ class Session:
     def record(self, item, number):
         name = "%s_a%d.bag" % (item["id"], number)
         path = os.path.join(self.folder, "bags", name)
-        topics = TOPICS + (SKELETON_TOPICS if self.m.data["options"].get("record_skeleton") else [])
-        self.recorder = Recorder(path, topics, self.graph.events)
+        self.recorder = Recorder(path, topics.session_bag(self.m.data["options"].get("record_skeleton")), "session",
+                                 publisher=self.events)
         a = dict(item, attempt=number, bag=os.path.join("bags", name), status="recording", notes="", reason="",
-                 start=self.graph.rospy.Time.now().to_sec(), end=None,
+                 start=self.rospy.Time.now().to_sec(), end=None,
                  profile=(self.m.data["calibration"] or {}).get("file") if item["experiment"] == 2 else None)
         self.attempt = a
         self.m.data["attempts"].append(a)
@@ -500,13 +154,14 @@ class Session:
                 "side": self.side,
                 "experiment": item["experiment"], "controller": item["controller"], "task": item["task"],
                 "repetition": item["repetition"], "attempt": number, "profile": a["profile"], "stamp": a["start"]}
-        self.graph.publish(meta)
+        self.publish(meta)
         self.say("RECORDING %s -> %s" % (item["id"], a["bag"]))
-        key = self.watch("[e] end the trial   [a] abort it (discarded)", "ea")
-        a["end"] = self.graph.rospy.Time.now().to_sec()
+        with self.recorder.watched(self.m.data["options"]["min_free_mb"]):
+            key = self.keys.choose("[e] end the trial   [a] abort it (discarded)", "ea")
+        a["end"] = self.rospy.Time.now().to_sec()
         notes = self.keys.text("notes (no names; - for none):")
-        self.graph.publish(dict(meta, event="end", stamp=a["end"], notes=notes))
-        time.sleep(0.3)  # the end mark reaches the recorder
+        self.publish(dict(meta, event="end", stamp=a["end"], notes=notes))
+        time.sleep(END_MARK_DELIVERY)
         closed = self.recorder.stop()
         self.recorder = None
         a["notes"] = notes
@@ -530,34 +185,6 @@ class Session:
         self.attempt = None
         self.say("%s: %s%s" % (item["id"], a["status"], " (%s)" % a["reason"] if a["reason"] else ""))
 
-    def watch(self, prompt, options):
-        """The experimenter's key while recording; the disk and the recorder watched meanwhile."""
-        stop = threading.Event()
-        problem = []
-
-        def guard():
-            need = self.m.data["options"]["min_free_mb"]
-            while not stop.wait(0.25):
-                if not self.recorder.alive():
-                    problem.append("rosbag record exited during the trial (%.0f MB free; it stops below 1 GiB; "
-                                   "see %s.log)" % (free_mb(self.folder), self.recorder.path))
-                elif free_mb(self.folder) < need:
-                    problem.append("%.1f MB left on the disk, below --min-free-mb %d" % (free_mb(self.folder), need))
-                if problem:
-                    os.kill(os.getpid(), signal.SIGUSR1)
-                    return
-        def raise_problem(*_):
-            raise RecordingFailed(problem[0])
-        signal.signal(signal.SIGUSR1, raise_problem)
-        th = threading.Thread(target=guard, daemon=True)
-        th.start()
-        try:
-            return self.keys.choose(prompt, options)
-        finally:
-            stop.set()
-            th.join()
-            signal.signal(signal.SIGUSR1, signal.SIG_DFL)
-
     def abandon(self, status, reason):
         """The trial under way ends here (interrupt, failure): its bag closed, the attempt marked, the manifest
         written if the disk still lets it."""
@@ -566,7 +193,7 @@ class Session:
             self.recorder = None
         if self.attempt is not None:
             self.attempt["status"], self.attempt["reason"] = status, reason
-            self.attempt["end"] = self.graph.rospy.Time.now().to_sec()
+            self.attempt["end"] = self.rospy.Time.now().to_sec()
             self.attempt = None
             try:
                 self.m.save()
@@ -628,10 +255,10 @@ class Session:
 
 def read_trial(path):
     import rosbag
-    want = {"/ft/handle": [], "/base/odom": [], "/cmd/safe": [], "/safety/state": []}
+    want = {t: [] for t in topics.SESSION_REPORT}
     with rosbag.Bag(path) as bag:
         for topic, msg, t in bag.read_messages(topics=list(want)):
-            stamp = msg.header.stamp.to_sec() if topic in ("/ft/handle", "/base/odom") else t.to_sec()
+            stamp = msg.header.stamp.to_sec() if topic in (topics.HANDLE, topics.ODOM) else t.to_sec()
             want[topic].append((stamp, msg))
     return want
 
@@ -777,22 +404,20 @@ def main(argv=None):
         options = {"width_rule": a.width_rule, "torque_source": a.torque_source, "record_skeleton": a.record_skeleton,
                    "min_free_mb": a.min_free_mb, "preflight": a.preflight}
         no_terminal()
-        folder = new_folder(os.path.abspath(a.out_root), a.participant)
+        folder = new_run_folder(os.path.abspath(a.out_root), a.participant, subfolders=("bags",))
         manifest = Manifest.create(folder, a.participant, a.side, tasks, a.reps, options)
     print("session: %s" % folder, flush=True)
-    import rosgraph
-    if not rosgraph.is_master_online():
+    if not graph.wait_master(timeout=0):
+        import rosgraph
         print("session: no ROS master at %s: start the walker (roslaunch fuzzy_walker walker.launch)"
               % rosgraph.get_master_uri())
         return EXIT_GRAPH
 
-    def keys(graph):
-        return ScriptKeys(a.script, graph.status, graph.wait_idle) if a.script else TerminalKeys(graph.status)
+    def keys(monitor):
+        return ScriptKeys(a.script, monitor.status, monitor.wait_idle) if a.script else TerminalKeys(monitor.status)
 
-    def interrupted(signum, _frame):
-        raise KeyboardInterrupt("signal %d" % signum)
-    signal.signal(signal.SIGTERM, interrupted)
-    s = Session(manifest, keys, a)
+    graph.interrupt_on_signals()
+    s = Session(manifest, keys)
     try:
         return s.run()
     except Quit as e:

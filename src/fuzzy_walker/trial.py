@@ -23,13 +23,10 @@ Exit status: 0 when the protocol ran and the report was written (a trial a virtu
 result, listed in the report), 1 when the graph or the recording failed.
 """
 import argparse
-import collections
-import datetime
 import json
 import math
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -37,8 +34,11 @@ import time
 import numpy as np
 import yaml
 
-from fuzzy_walker import analysis, controls, report
+from fuzzy_walker import analysis, graph, report, topics, walker_client
+from fuzzy_walker.controllers import ABLATION, CONVENTIONAL, DEFAULT_ABDUCTION_WINDOW, VARIANTS
 from fuzzy_walker.paths import package_file
+from fuzzy_walker.recording import Recorder
+from fuzzy_walker.runfolder import RecordingFailed, new_run_folder
 from fuzzy_walker.sim import model
 from fuzzy_walker.sim.camera import SimCamera
 from fuzzy_walker.sim.skeleton import body18, in_frame, skeleton_message
@@ -54,9 +54,7 @@ DT = 0.01  # [s] simulated-clock step: 100 Hz ticks drive the 50 Hz timers of th
 # until the stream catches up again, so the graph's own reaction to it shows.
 GRAPH_LAG = 0.05
 GRAPH_WAIT = 1.0
-REPORT_TOPICS = ("/sim/user", "/cmd/safe", "/safety/state", "/controller/state")  # beside the analysis inputs, for the report
-TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/controller/state", "/safety/state",
-          "/sim/user", "/sim/base_pose"]
+FLUSH = 0.5  # [s, simulated] the clock runs on after a block's last trial, so its last messages reach the bag
 
 
 def header_stamp(buff):
@@ -106,95 +104,12 @@ class GraphFollower:
         return True
 
 
-class Variant(collections.namedtuple("Variant", "rule source adapt window turn_time_constant")):
-    """A fuzzy controller Experiment 2 can run: the width rule and torque input of its calibration
-    (analysis.profile_from), whether the online adaptation is on (FuzzyController.cfg adapt_middle, at its
-    defaults), the abduction filter's window [skeletons] (Abduction.cfg `window`) and the smoothing of the
-    fuzzy turn rate [s] (FuzzyController.cfg turn_time_constant)."""
-
-    def describe(self):
-        return "the %s width rule on the %s torque, adaptation %s, abduction window %d, turn smoothing %g s" % (
-            self.rule, self.source, "on" if self.adapt else "off", self.window, self.turn_time_constant)
-
-
-DEFAULT_ABDUCTION_WINDOW = 5
-# PC-paper is the paper's law and calibration as published; PC-improved the product's; the rest the ablation
-# (each change on its own, all together, and the abduction window's latency / noise trade-off).
-W = DEFAULT_ABDUCTION_WINDOW
-VARIANTS = {"PC-paper": Variant("paper", "sensor", False, W, 0.0),
-            "PC-improved": Variant("spread", "grip", False, W, 0.0),
-            "PC-grip": Variant("paper", "grip", False, W, 0.0),
-            "PC-spread": Variant("spread", "sensor", False, W, 0.0),
-            "PC-adapt": Variant("paper", "sensor", True, W, 0.0),
-            "PC-all": Variant("spread", "grip", True, W, 0.0),
-            "PC-improved-w15": Variant("spread", "grip", False, 15, 0.0),
-            "PC-improved-t3": Variant("spread", "grip", False, W, 0.3)}
-ABLATION = "PC-paper,PC-grip,PC-spread,PC-adapt,PC-all,PC-improved,PC-improved-w15,PC-improved-t3"
-
-
 def log(msg):
     print(msg, flush=True)
 
 
-def free_port(kind):
-    s = socket.socket(socket.AF_INET, kind)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
-def new_run_dir(root):
-    os.makedirs(root, exist_ok=True)
-    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
-    for i in range(100):
-        d = os.path.join(root, stamp if i == 0 else "%s-%d" % (stamp, i))
-        try:
-            os.mkdir(d)  # atomic: two runs in the same second get different folders
-            return d
-        except FileExistsError:
-            continue
-    raise RuntimeError("cannot create a new output folder under %s" % root)
-
-
-class Child:
-    """A process this runner started, stopped by its own PID (SIGINT, then SIGTERM, then SIGKILL)."""
-
-    def __init__(self, argv, env, logfile):
-        self.log = open(logfile, "w")
-        self.p = subprocess.Popen(argv, env=env, stdout=self.log, stderr=subprocess.STDOUT, start_new_session=True)
-
-    def _signal(self, sig):
-        try:
-            os.killpg(self.p.pid, sig)
-        except ProcessLookupError:
-            pass
-
-    def alive(self):
-        return self.p.poll() is None
-
-    def stop(self, grace=20.0):
-        if self.p.poll() is None:
-            # the whole session it leads (roslaunch's nodes, rosbag's recorder): all started by this runner
-            try:
-                os.killpg(self.p.pid, signal.SIGINT)
-            except ProcessLookupError:
-                pass
-            try:
-                self.p.wait(grace)
-            except subprocess.TimeoutExpired:
-                self._signal(signal.SIGTERM)
-                try:
-                    self.p.wait(5)
-                except subprocess.TimeoutExpired:
-                    self._signal(signal.SIGKILL)
-                    self.p.wait()
-        self.log.close()
-        return self.p.returncode
-
-
 class Runner:
-    def __init__(self, args, out, env):
+    def __init__(self, args):
         import rospy
         import tf2_ros
         from geometry_msgs.msg import Pose2D, WrenchStamped
@@ -206,14 +121,14 @@ class Runner:
         import warnings
         warnings.filterwarnings("ignore", message="The publisher should be created with an explicit keyword",
                                 category=SyntaxWarning)  # queue_size=None is meant: see below
-        self.rospy, self.args, self.out, self.env = rospy, args, out, env
+        self.rospy, self.args = rospy, args
         self.Clock, self.WrenchStamped, self.SimUser = Clock, WrenchStamped, SimUser
         rospy.init_node("trial_runner", disable_signals=True)
         # the virtual user and camera are synthetic sources: they never drive a real base
         from fuzzy_walker.synthetic_guard import SyntheticSourceGuard
         self.guard = SyntheticSourceGuard("trial_runner")
-        # Synchronous publishers (queue_size None): rospy's queued ones hand every message to a writer thread,
-        # and that GIL hand-over, a few hundred times per simulated second, was what limited the clock rate.
+        # synchronous (queue_size None): a queued publisher hands every message to a writer thread, and that GIL
+        # hand-over a few hundred times per simulated second limits the clock rate
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=None)
         self.wrench_pub = rospy.Publisher("sim/ft_wrench", WrenchStamped, queue_size=None)
         self.skel_pub = rospy.Publisher("body/skeleton_raw", Skeleton, queue_size=None)
@@ -268,6 +183,19 @@ class Runner:
         elif now - target > 0.5:  # cannot keep up: run as fast as possible from here
             self.sync_wall, self.sync_sim = now, self.t
 
+    def stand(self):
+        """One tick with the user standing behind the walker, hands off: the sensor samples an empty handle."""
+        self.advance()
+        self.publish_wrench(0.0, 0.0)
+        self.camera_step(self.standing_angle)
+
+    def let_go(self, seconds):
+        """The clock runs on for `seconds` [simulated] with nothing on the handle and the camera not stepped (a
+        bag's last messages reach its recorder meanwhile)."""
+        for _ in range(int(seconds / DT)):
+            self.advance()
+            self.publish_wrench(0.0, 0.0)
+
     def publish_wrench(self, push, torque, load=0.0):
         """The wrench on the sensor of a right hand at the grip (0, -d, 0) pushing forward, leaning down with
         `load` and twisting: the push's lever arm is already in `torque` (model.unintended_torque); the lean's
@@ -300,25 +228,12 @@ class Runner:
         self.skel_pub.publish(skeleton_message(in_frame(joints, self.cam_tf), self.rospy.Time.from_sec(stamp),
                                                CAMERA_FRAME))
 
-    def reset_adaptation(self):
-        """The fuzzy controller's abduction terms back to its calibration (FuzzyController reset_adaptation)."""
-        from std_srvs.srv import Trigger
-        self.rospy.wait_for_service("fuzzy_controller/reset_adaptation", timeout=30)
-        answer = self.rospy.ServiceProxy("fuzzy_controller/reset_adaptation", Trigger)()
-        if not answer.success:
-            raise RuntimeError("reset_adaptation failed: %s" % answer.message)
-
-    def set_params(self, params, node="fuzzy_controller"):
-        controls.reconfigure(params, node)
-
     # ---------------------------------------------------------------- phases
     def wait_ready(self, timeout=90.0):
         """Run the clock with the user standing still until the graph reports healthy inputs and base."""
         wall0 = time.monotonic()
         while time.monotonic() - wall0 < timeout:
-            self.advance()
-            self.publish_wrench(0.0, 0.0)
-            self.camera_step(self.standing_angle)
+            self.stand()
             ok = self.flags.get("ft") and self.flags.get("base") and self.flags.get("handle") and self.pose is not None
             if ok and self.safety is not None and self.safety.rule in ("ok", "no_hand"):
                 self.state_sub.unregister()
@@ -332,9 +247,7 @@ class Runner:
         """The user stands still (no push) until the walker has been at rest for 0.5 s."""
         t0, still = self.t, 0.0
         while self.t - t0 < limit:
-            self.advance()
-            self.publish_wrench(0.0, 0.0)
-            self.camera_step(self.standing_angle)
+            self.stand()
             v, w = self.odom or (0.0, 0.0)
             still = still + DT if abs(v) < 0.01 and abs(w) < 0.01 else 0.0
             if still >= 0.5:
@@ -393,63 +306,14 @@ class Runner:
         self.wall_in_trials += wall
         return {"completed": completed, "sim": sim, "wall": wall, "progress": o["progress"] if o else 0.0}
 
-    # ---------------------------------------------------------------- bags
-    def start_bag(self, path):
-        import rosgraph
-        rec = Child(["rosbag", "record", "-O", path, "__name:=trial_recorder"] + TOPICS, self.env, path + ".log")
-        master = rosgraph.Master("/trial_runner")
-        wall0 = time.monotonic()
-        while time.monotonic() - wall0 < 20.0:
-            subs = {t: n for t, n in master.getSystemState()[1]}
-            if all("/trial_recorder" in subs.get(t, []) for t in TOPICS):
-                return rec
-            self.advance()
-            self.publish_wrench(0.0, 0.0)  # the user stands: the sensor samples an empty handle
-            self.camera_step(self.standing_angle)
-            if not rec.alive():
-                break
-        rec.stop()
-        raise RuntimeError("rosbag record did not subscribe to %s (see %s.log)" % (TOPICS, path))
-
-    def stop_bag(self, rec, path):
-        # let the last messages reach the recorder before it closes the bag
-        for _ in range(int(0.5 / DT)):
-            self.advance()
-            self.publish_wrench(0.0, 0.0)
-        rc = rec.stop()
-        wall0 = time.monotonic()  # the recorder renames NAME.bag.active when it has closed the bag
-        while (os.path.exists(path + ".active") or not os.path.isfile(path)) and time.monotonic() - wall0 < 15.0:
-            time.sleep(0.1)
-        if not os.path.isfile(path) or os.path.exists(path + ".active"):
-            raise RuntimeError("rosbag record exited %s without writing %s" % (rc, path))
-
-
-def start_sim_graph(logs, speed, rviz=False):
-    """A master of its own on a free port and sim_trial.launch under it, with ROS_HOME and the logs in `logs`; this
-    process's environment points at that master. Returns (environment, the roslaunch Child)."""
-    env = dict(os.environ)
-    env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % free_port(socket.SOCK_STREAM)
-    env["ROS_HOME"] = logs
-    env["ROS_LOG_DIR"] = logs
-    os.environ.update({k: env[k] for k in ("ROS_MASTER_URI", "ROS_HOME", "ROS_LOG_DIR")})
-    launch = Child(["roslaunch", "fuzzy_walker", "sim_trial.launch",
-                    "rviz:=%s" % ("true" if rviz else "false"), "speed:=%g" % speed,
-                    "rdt_port:=%d" % free_port(socket.SOCK_DGRAM), "http_port:=%d" % free_port(socket.SOCK_STREAM)],
-                   env, os.path.join(logs, "roslaunch.log"))
-    return env, launch
-
-
 def run(args):
-    out = new_run_dir(os.path.abspath(args.out_root))
-    os.makedirs(os.path.join(out, "bags"))
-    os.makedirs(os.path.join(out, "thresholds"))
-    os.makedirs(os.path.join(out, "logs"))
+    out = new_run_folder(os.path.abspath(args.out_root), subfolders=("bags", "thresholds", "logs"))
     log("trial: output in %s" % out)
-    env, launch = start_sim_graph(os.path.join(out, "logs"), args.speed, args.rviz)
+    launch = graph.start_sim_graph(os.path.join(out, "logs"), args.speed, args.rviz)
     ok = False
     try:
-        ok = protocol(args, out, env, launch)
-    except (RuntimeError, OSError) as e:
+        ok = protocol(args, out)
+    except (RuntimeError, OSError, RecordingFailed) as e:
         log("trial: stopped: %s (logs in %s)" % (e, os.path.join(out, "logs")))
     except KeyboardInterrupt:
         log("trial: interrupted; the walker graph is being stopped")
@@ -475,7 +339,7 @@ def seed_argv(argv, seed, root):
 def run_seeds(args, argv):
     """One run per seed, each its own process (rospy initialises a node once per process), graph and folder,
     inside one folder; then the tables over the seeds (seeds.md). argv: this run's arguments."""
-    root = new_run_dir(os.path.abspath(args.out_root))
+    root = new_run_folder(os.path.abspath(args.out_root))
     log("trial: seeds %s in %s" % (",".join(map(str, args.seeds)), root))
     summaries, rc = [], 0
     for seed in args.seeds:
@@ -506,21 +370,11 @@ def run_seeds(args, argv):
     return rc
 
 
-def wait_master(timeout=30.0):
-    import rosgraph
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        if rosgraph.is_master_online():
-            return True
-        time.sleep(0.2)
-    return False
-
-
-def protocol(args, out, env, launch):
-    if not wait_master():
+def protocol(args, out):
+    if not graph.wait_master():
         log("trial: no ROS master came up; see %s" % os.path.join(out, "logs", "roslaunch.log"))
         return False
-    r = Runner(args, out, env)
+    r = Runner(args)
     log("trial: waiting for the graph (F/T driver, base, controllers) on the simulated clock")
     if not r.wait_ready():
         return False
@@ -535,7 +389,7 @@ def protocol(args, out, env, launch):
         nonlocal done
         exp = 1 if ctrl == "CC" else 2
         bag = os.path.join(out, "bags", "exp1_user%d.bag" % u if exp == 1 else "exp2_user%d_%s.bag" % (u, ctrl))
-        rec = r.start_bag(bag)
+        rec = Recorder(bag, topics.TRIAL_BAG, "trial", wait=r.stand)
         r.session_start = r.t
         try:
             for task in tasks:
@@ -550,16 +404,17 @@ def protocol(args, out, env, launch):
                         incomplete.append("experiment %d (%s), user %d, %s, repetition %d: %.1f m of %.0f m in %.0f s" % (
                             exp, ctrl, u, task, rep, res["progress"], model.Course(task).length, res["sim"]))
         finally:
-            r.stop_bag(rec, bag)
+            r.let_go(FLUSH)
+            if not rec.stop():
+                raise RecordingFailed("rosbag record left no bag %s (see %s.log)" % (bag, bag))
         bags[ctrl][u] = bag
 
     for u in users:
-        r.set_params({"controller": "admittance", "torque_source": "sensor", "adapt_middle": False,
-                      "turn_time_constant": 0.0})
-        r.set_params({"window": DEFAULT_ABDUCTION_WINDOW}, node="abduction_estimator")
+        walker_client.reconfigure(dict(CONVENTIONAL, turn_time_constant=0.0))
+        walker_client.reconfigure({"window": DEFAULT_ABDUCTION_WINDOW}, node="abduction_estimator")
         session(u, "CC")
         try:
-            series, raw[("CC", u)] = analysis.read_bag(bags["CC"][u], extra=REPORT_TOPICS)
+            series, raw[("CC", u)] = analysis.read_bag(bags["CC"][u], extra=topics.TRIAL_REPORT)
             exp1[u] = analysis.analyse(series, side="right")
         except analysis.AnalysisError as e:
             log("trial: user %d: Experiment 1 cannot be analysed: %s" % (u, e))
@@ -582,12 +437,9 @@ def protocol(args, out, env, launch):
         for v in args.variants:
             if (u, v) not in profiles:
                 continue
-            p = controls.fuzzy_params(profiles[(u, v)])  # a variant's rules never carry over to the next
-            p["adapt_middle"] = VARIANTS[v].adapt
-            p["turn_time_constant"] = VARIANTS[v].turn_time_constant
-            r.set_params(p)
-            r.reset_adaptation()  # each session starts from its calibration
-            r.set_params({"window": VARIANTS[v].window}, node="abduction_estimator")
+            walker_client.reconfigure(VARIANTS[v].params(profiles[(u, v)]))  # no rules of an earlier variant
+            walker_client.reset_adaptation()  # each session starts from its calibration
+            walker_client.reconfigure({"window": VARIANTS[v].window}, node="abduction_estimator")
             session(u, v)
     log("trial: %.0f s simulated in %.0f s wall (%.1fx real time); the clock waited for the graph at %d ticks, "
         "%.1f s wall in all, and ran on without it %d time(s)" % (
@@ -612,7 +464,7 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=No
                 for d in "LSR":
                     t3[u][(d, ctrl)] = dict(nan_entry)
                 continue
-            raw = raw_by_bag.get((ctrl, u)) or analysis.read_bag(bags[ctrl][u], extra=REPORT_TOPICS)[1]
+            raw = raw_by_bag.get((ctrl, u)) or analysis.read_bag(bags[ctrl][u], extra=topics.TRIAL_REPORT)[1]
             safety[(u, ctrl)] = report.safety_fractions(raw["/safety/state"])
             trials = report.trials_from(raw["/sim/user"], raw["/cmd/safe"])
             stops[(u, ctrl)] = report.false_stops(trials, raw["/safety/state"])
@@ -703,20 +555,6 @@ def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=No
     return text
 
 
-def interrupt_on_signals():
-    """SIGINT and SIGTERM stop the run the way Ctrl-C does (KeyboardInterrupt: the graph, the recorder and the
-    seeds' processes are stopped, nothing is left running). A process started in the background by a script
-    inherits SIGINT ignored, and Python then leaves it ignored; SIGTERM would end it with the graph orphaned."""
-    stopping = []
-
-    def stop(signum, _frame):
-        if not stopping:  # once: a second signal must not break off the cleanup the first one started
-            stopping.append(signum)
-            raise KeyboardInterrupt("signal %d" % signum)
-    signal.signal(signal.SIGINT, stop)
-    signal.signal(signal.SIGTERM, stop)
-
-
 def main():
     ap = argparse.ArgumentParser(prog="trial", description=__doc__.split("\n\n")[0])
     ap.add_argument("--full", action="store_true", help="the paper's five repetitions per task")
@@ -736,7 +574,7 @@ def main():
     ap.add_argument("--rviz", action="store_true", help="show the graph in rviz (also rviz:=true)")
     argv = ["--rviz" if a == "rviz:=true" else a for a in sys.argv[1:] if a != "rviz:=false"]
     args = ap.parse_args(argv)
-    interrupt_on_signals()
+    graph.interrupt_on_signals()
     try:
         args.users = [int(u) for u in args.users.split(",")]
         args.tasks = [t.strip().upper() for t in args.tasks.split(",")]

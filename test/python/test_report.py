@@ -99,17 +99,18 @@ def test_seeds_aggregate_to_mean_and_sd():
 
 
 def test_every_variant_has_a_place_and_a_colour():
-    from fuzzy_walker import trial
-    for v in ["CC"] + list(trial.VARIANTS):
+    from fuzzy_walker import controllers
+    for v in ["CC"] + list(controllers.VARIANTS):
         assert v in report.CTRL_ORDER and v in report.COLOURS, v
-    assert set(trial.ABLATION.split(",")) <= set(trial.VARIANTS)
+    assert set(controllers.ABLATION.split(",")) <= set(controllers.VARIANTS)
     # the ablation has each change on its own and all together, against the paper's law
-    paper = trial.VARIANTS["PC-paper"]
-    assert paper == trial.Variant("paper", "sensor", False, trial.DEFAULT_ABDUCTION_WINDOW, 0.0)
-    alone = {v: [f for f in trial.Variant._fields if getattr(trial.VARIANTS[v], f) != getattr(paper, f)]
+    paper = controllers.VARIANTS["PC-paper"]
+    assert paper == controllers.Variant("paper", "sensor", False, controllers.DEFAULT_ABDUCTION_WINDOW, 0.0)
+    alone = {v: [f for f in controllers.Variant._fields if getattr(controllers.VARIANTS[v], f) != getattr(paper, f)]
              for v in ("PC-grip", "PC-spread", "PC-adapt")}
     assert alone == {"PC-grip": ["source"], "PC-spread": ["rule"], "PC-adapt": ["adapt"]}
-    assert trial.VARIANTS["PC-all"] == trial.Variant("spread", "grip", True, trial.DEFAULT_ABDUCTION_WINDOW, 0.0)
+    assert controllers.VARIANTS["PC-all"] == controllers.Variant("spread", "grip", True,
+                                                                 controllers.DEFAULT_ABDUCTION_WINDOW, 0.0)
 
 
 class State:

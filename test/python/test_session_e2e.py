@@ -31,16 +31,16 @@ def protocol_script(tasks=3, cc_rating="4", pc_rating="5"):
 # ------------------------------------------------------------------ without ROS
 
 def test_the_plan_is_experiment_1_then_2_each_task_by_repetition():
-    from fuzzy_walker import session
-    p = session.plan(["S", "SL"], 2)
+    from fuzzy_walker import manifest
+    p = manifest.plan(["S", "SL"], 2)
     assert [i["id"] for i in p] == ["e1-S-1", "e1-S-2", "e1-SL-1", "e1-SL-2", "e2-S-1", "e2-S-2", "e2-SL-1", "e2-SL-2"]
     assert {i["controller"] for i in p if i["experiment"] == 1} == {"CC"}
     assert {i["controller"] for i in p if i["experiment"] == 2} == {"PC"}
 
 
 def test_redo_abort_and_interruption_bring_a_trial_back_discard_and_keep_settle_it(tmp_path):
-    from fuzzy_walker import session
-    m = session.Manifest.create(str(tmp_path), "P01", "right", ["S", "SL"], 1, {"min_free_mb": 1})
+    from fuzzy_walker.manifest import Manifest
+    m = Manifest.create(str(tmp_path), "P01", "right", ["S", "SL"], 1, {"min_free_mb": 1})
 
     def attempt(item_id, status):
         item = next(i for i in m.data["plan"] if i["id"] == item_id)
@@ -53,7 +53,7 @@ def test_redo_abort_and_interruption_bring_a_trial_back_discard_and_keep_settle_
     attempt("e1-SL-1", "discarded")
     assert m.next_item()["id"] == "e2-S-1"
     assert [a["attempt"] for a in m.kept(1)] == [4]  # the kept attempt only, not the discarded trial
-    again = session.Manifest.load(str(tmp_path))  # what is on disk: saved by mark_interrupted
+    again = Manifest.load(str(tmp_path))  # what is on disk: saved by mark_interrupted
     assert [a["status"] for a in again.data["attempts"]] == ["redo", "aborted", "interrupted"]
 
 
@@ -83,10 +83,11 @@ def mount_tmpfs(path, size):
 
 
 def test_a_manifest_that_cannot_be_written_keeps_its_previous_version(tmp_path):
-    from fuzzy_walker import session
+    from fuzzy_walker.manifest import Manifest
+    from fuzzy_walker.runfolder import RecordingFailed
     d = mount_tmpfs(str(tmp_path / "small"), "64k")
     try:
-        m = session.Manifest.create(d, "P01", "right", ["S"], 1, {"min_free_mb": 1})
+        m = Manifest.create(d, "P01", "right", ["S"], 1, {"min_free_mb": 1})
         before = open(os.path.join(d, "manifest.json")).read()
         try:  # fill the disk to the last block
             with open(os.path.join(d, "filler"), "wb") as f:
@@ -96,7 +97,7 @@ def test_a_manifest_that_cannot_be_written_keeps_its_previous_version(tmp_path):
         except OSError:
             pass
         m.data["attempts"].append({"id": "e1-S-1", "status": "done", "notes": "y" * 100000})
-        with pytest.raises(session.RecordingFailed):
+        with pytest.raises(RecordingFailed):
             m.save()
         assert open(os.path.join(d, "manifest.json")).read() == before
         assert not os.path.exists(os.path.join(d, "manifest.json.tmp"))

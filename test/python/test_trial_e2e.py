@@ -16,8 +16,8 @@ TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/contro
 
 
 def test_every_run_gets_its_own_folder(tmp_path):
-    from fuzzy_walker import trial
-    dirs = {trial.new_run_dir(str(tmp_path)) for _ in range(5)}  # same second, five folders
+    from fuzzy_walker.runfolder import new_run_folder
+    dirs = {new_run_folder(str(tmp_path)) for _ in range(5)}  # same second, five folders
     assert len(dirs) == 5 and all(os.path.isdir(d) for d in dirs)
 
 

@@ -15,7 +15,8 @@ import os
 import sys
 import time
 
-from fuzzy_walker import trial
+from fuzzy_walker import graph, trial
+from fuzzy_walker.runfolder import write_atomic
 
 
 def main(argv=None):
@@ -27,16 +28,16 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if a.user not in (1, 2, 3, 4, 5) or not 0.1 <= a.speed <= 10.0:
         ap.error("--user is 1-5 and --speed 0.1-10")
-    trial.interrupt_on_signals()
+    graph.interrupt_on_signals()
     logs = os.path.join(os.path.abspath(a.out), "logs")
     os.makedirs(logs, exist_ok=True)
-    env, launch = trial.start_sim_graph(logs, a.speed)
+    launch = graph.start_sim_graph(logs, a.speed)
     try:
-        if not trial.wait_master():
+        if not graph.wait_master():
             print("sim_participant: no ROS master came up (see %s)" % logs, flush=True)
             return 1
         args = argparse.Namespace(seed=a.seed, speed=a.speed, posture_drift=0.0)
-        r = trial.Runner(args, a.out, env)
+        r = trial.Runner(args)
         if not r.wait_ready():
             return 1
         import rospy
@@ -53,15 +54,11 @@ def main(argv=None):
         rospy.Subscriber("session/event", String, event, queue_size=10)
         ucfg = r.cfg["users"][a.user]
         r.body, r.standing_angle = ucfg.get("anthropometrics"), ucfg["angle"]["S"][0]
-        with open(os.path.join(a.out, "master_uri.tmp"), "w") as f:
-            f.write(env["ROS_MASTER_URI"])
-        os.replace(os.path.join(a.out, "master_uri.tmp"), os.path.join(a.out, "master_uri"))
-        print("sim_participant: user %d ready at %s" % (a.user, env["ROS_MASTER_URI"]), flush=True)
+        write_atomic(os.path.join(a.out, "master_uri"), os.environ["ROS_MASTER_URI"])
+        print("sim_participant: user %d ready at %s" % (a.user, os.environ["ROS_MASTER_URI"]), flush=True)
         seen = set()
         while launch.alive():
-            r.advance()
-            r.publish_wrench(0.0, 0.0)  # standing behind the walker, hands off
-            r.camera_step(r.standing_angle)
+            r.stand()
             if starts:
                 e = starts.popleft()
                 key = (e.get("session"), e.get("stamp"))  # one start mark per attempt of a session
