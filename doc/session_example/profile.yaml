@@ -19,4 +19,4 @@ torque_neutral_center: 0.0000
 torque_neutral_width: 0.5975
 torque_positive_center: 1.8609
 torque_positive_width: 0.9830
-rule_middle_positive: 3  # differs from the paper's table (see analysis.GRIP_RULES)
+rule_middle_positive: 3  # differs from the paper's table (see calibration.GRIP_RULES)

@@ -14,21 +14,8 @@ the handle yaw torque (ft/handle) and the base's odometry (base/odom). Steps, as
 5. Table I: mean and sd of the angle per label, and paired t-tests L vs S and S vs R, pairing each turn's
    samples with as many samples of the straight walking just before it in the same trial;
 6. Table II: the Pearson correlation of angle and torque per trial, averaged per trial type (SL: the trial
-   turned left by more than 45 deg, SR: right, S: neither);
-7. thresholds (profile_from), by one of two rules:
-   - "paper": the angle and sensor-torque means per label become the fuzzy terms' centres, widths a third of
-     the gap to the nearest neighbouring centre (the rule config/users/*.yaml follow);
-   - "spread": the same centres, but each pair of neighbouring terms crosses where the two labelled
-     Experiment-1 distributions (Gaussian fits of the unsmoothed inputs, as the controller reads them) are
-     equally likely, and never nearer the middle term than MIN_SEPARATION of its sd; a turn mean too near
-     that crossover moves out, so the outer term is at least as wide as Middle. So a user whose straight-walking abduction spreads widely gets a wide
-     Middle term, not one that hands the straight walking to High;
-   and with one of two torque inputs:
-   - "sensor": the sensor's yaw torque, centred on the Experiment-1 means (the paper);
-   - "grip": the working hand's own torque about its grip. Under the conventional controller the wrist
-     counters the push all the time, so the straight-walking grip torque is about -(r x F), not zero; a
-     relaxed hand under the fuzzy controller gives zero. So Neutral is centred on 0 and Negative / Positive on
-     the deliberate twist: the turn segments' mean minus the straight segments' mean.
+   turned left by more than 45 deg, SR: right, S: neither).
+The fuzzy terms a participant's profile takes from such an analysis are fuzzy_walker.calibration's.
 
 Units: s, deg, N m, rad/s, m/s.
 """
@@ -270,183 +257,25 @@ def analyse(series, side="right", params=None):
             "side": side, "params": p}
 
 
-def width(gap_below, gap_above):
-    gaps = [g for g in (gap_below, gap_above) if g is not None and g > 0]
-    return min(gaps) / 3.0 if gaps else 1.0
-
-
-MIN_TERM_WIDTH = 0.01  # the smallest term width the FuzzyController's cfg accepts (deg or N m)
-WIDTH_RULES = ("paper", "spread")
-TORQUE_SOURCES = ("sensor", "grip")
-HALF = math.sqrt(2.0 * math.log(2.0))  # a Gaussian term is 0.5 this many widths from its centre
-
-
-def crossover(m1, s1, m2, s2):
-    """Where N(m1, s1) and N(m2, s2) are equally likely, between m1 < m2; when the wider one dominates the whole
-    interval (no such point between them), where the two are equally many sds away."""
-    equal_z = (m1 * s2 + m2 * s1) / (s1 + s2)
-    if not (s1 > 0 and s2 > 0) or abs(s1 - s2) < 1e-9 * (s1 + s2):
-        return (m1 + m2) / 2.0 if not (s1 > 0 and s2 > 0) else equal_z
-    # log N1 = log N2: a x^2 + b x + c = 0
-    a = 1.0 / s2 ** 2 - 1.0 / s1 ** 2
-    b = 2.0 * (m1 / s1 ** 2 - m2 / s2 ** 2)
-    c = m2 ** 2 / s2 ** 2 - m1 ** 2 / s1 ** 2 + 2.0 * math.log(s2 / s1)
-    disc = b * b - 4 * a * c
-    if disc >= 0:
-        for x in ((-b - math.sqrt(disc)) / (2 * a), (-b + math.sqrt(disc)) / (2 * a)):
-            if m1 < x < m2:
-                return x
-    return equal_z
-
-
-def _check_order(centres, names, what, unit):
-    """centres ascending by the term order; names: the directions (L/S/R) they come from."""
-    if not all(np.isfinite(centres)):
-        raise AnalysisError("%s: a direction has no samples (means %s); record left turns, straight walking "
-                            "and right turns" % (what, [round(float(c), 3) for c in centres]))
-    bad = ["%s %.2f is not above %s %.2f %s (short by %.2f %s)"
-           % (names[i + 1], centres[i + 1], names[i], centres[i], unit, centres[i] - centres[i + 1], unit)
-           for i in range(2) if not centres[i + 1] > centres[i]]
-    if bad:
-        raise AnalysisError("%s means do not separate the directions: %s; this recording cannot calibrate the "
-                            "fuzzy terms" % (what, "; ".join(bad)))
-
-
-# The paper's table reads a Positive sensor torque at Middle abduction as Straight: with one hand, Positive there
-# is the push's own lever arm. On the grip torque Positive is a deliberate left twist, so Middle x Positive is
-# Gentle Left, the mirror of Middle x Negative (Gentle Right); the rest of the table stays the paper's.
-GRIP_RULES = {"rule_middle_positive": 3}  # FuzzyController.cfg: 3 = GentleLeft
-
-MIN_SEPARATION = 1.64  # [sd of the middle direction] no crossover nearer Middle: <= 5 % of it on either side
-# An outer centre lies at least this many times the crossover's distance from Middle beyond the crossover: then
-# the outer term is at least as wide as Middle and has the larger membership at every posture beyond it (a
-# narrower Gaussian would hand extreme postures back to Middle).
-OUTER_BEYOND = 1.0
-
-
-def _terms(centres, sds, rule):
-    """[(centre, width)] * 3 for the terms Low / Middle / High (or Negative / Neutral / Positive)."""
-    lo, mid, hi = centres
-    if rule == "paper":
-        return [(lo, width(None, mid - lo)), (mid, width(mid - lo, hi - mid)), (hi, width(hi - mid, None))]
-    # spread: each crossover where the two labelled distributions are equally likely, but never nearer the
-    # middle term's centre than MIN_SEPARATION of its sd (so its own direction stays its own); an outer mean
-    # nearer than OUTER_BEYOND beyond its crossover (a posture that barely separates) moves out to there.
-    # Middle is 0.5 at the nearer crossover; each outer term is as wide as it takes to meet Middle exactly at its.
-    sd_mid = sds[1] if np.isfinite(sds[1]) and sds[1] > 0 else 0.0
-    x_lo = min(crossover(lo, sds[0], mid, sds[1]), mid - MIN_SEPARATION * sd_mid)
-    x_hi = max(crossover(mid, sds[1], hi, sds[2]), mid + MIN_SEPARATION * sd_mid)
-    c_lo = min(lo, x_lo - OUTER_BEYOND * (mid - x_lo))
-    c_hi = max(hi, x_hi + OUTER_BEYOND * (x_hi - mid))
-    w_mid = min(mid - x_lo, x_hi - mid) / HALF
-    return [(c_lo, (x_lo - c_lo) * w_mid / (mid - x_lo)), (mid, w_mid), (c_hi, (c_hi - x_hi) * w_mid / (x_hi - mid))]
-
-
-def _three(centres, sds, names, what, unit, rule):
-    _check_order(centres, names, what, unit)
-    terms = _terms(centres, sds, rule)
-    if min(w for _, w in terms) < MIN_TERM_WIDTH:
-        raise AnalysisError("%s means %.3f, %.3f, %.3f %s lie too close together to separate the directions (a "
-                            "term would be narrower than the controller's smallest width, %.2f)"
-                            % ((what,) + tuple(centres) + (unit, MIN_TERM_WIDTH)))
-    return terms
-
-
-def profile_from(result, width_rule="paper", torque_source="sensor"):
-    """Fuzzy-controller parameters (config/users/*.yaml keys, all of them cfg keys) from an analysis result, by
-    the width rule (paper | spread, for the angle and the torque terms) and with the torque_source's terms
-    (sensor | grip; the module docstring says how each is placed)."""
-    if width_rule not in WIDTH_RULES or torque_source not in TORQUE_SOURCES:
-        raise AnalysisError("width_rule must be one of %s and torque_source one of %s (got %r, %r)"
-                            % (WIDTH_RULES, TORQUE_SOURCES, width_rule, torque_source))
-    t1 = result["table1"]
-    # term order Low, Middle, High: a right arm's Low is its right-turn posture
-    order = "RSL" if result["side"] == "right" else "LSR"
-    # centres from the smoothed means (Table I); spreads from the unsmoothed inputs the controller reads
-    ang = _three([t1[k]["angle"][0] for k in order], [t1[k]["angle_raw"][1] for k in order], order,
-                 "angle", "deg", width_rule)
-    if torque_source == "sensor":
-        tc = [t1[k]["torque"][0] for k in "RSL"]
-        tsd = [t1[k]["torque_raw"][1] for k in "RSL"]
-    else:
-        if "grip" not in t1["S"]:
-            raise AnalysisError("the recording has no grip torque (ft/handle grip_torque); calibrate the "
-                                "sensor-torque terms or record with this version's FtInput")
-        straight = t1["S"]["grip"][0]
-        tc = [t1["R"]["grip"][0] - straight, 0.0, t1["L"]["grip"][0] - straight]
-        tsd = [t1[k]["grip_raw"][1] for k in "RSL"]
-    tq = _three(tc, tsd, "RSL", "%s torque" % torque_source, "N m", width_rule)
-    prof = {"side": result["side"], "torque_source": torque_source}
-    if torque_source == "grip":
-        prof.update(GRIP_RULES)
-    for (c, w), name in zip(ang, ("low", "middle", "high")):
-        prof["angle_%s_center" % name] = round(float(c), 4)
-        prof["angle_%s_width" % name] = round(float(w), 4)
-    for (c, w), name in zip(tq, ("negative", "neutral", "positive")):
-        prof["torque_%s_center" % name] = round(float(c), 4)
-        prof["torque_%s_width" % name] = round(float(w), 4)
-    return prof
-
-
-def straight_misfires(result, prof):
-    """How often Experiment-1 straight walking (label S, its unsmoothed abduction, as the controller reads it)
-    would have had Low or High stronger than Middle under the profile's angle terms: (share Low, share High),
-    each in [0, 1]."""
-    a = result["samples_raw"]["S"][:, 0]
-    if len(a) == 0:
-        return float("nan"), float("nan")
-
-    def mu(name):
-        c, w = prof["angle_%s_center" % name], prof["angle_%s_width" % name]
-        return np.exp(-0.5 * ((a - c) / w) ** 2)
-    mid = mu("middle")
-    return float(np.mean(mu("low") > mid)), float(np.mean(mu("high") > mid))
-
-
-RULE_TEXT = {
-    "paper": "# Centres are the Experiment-1 means per direction of movement; widths a third of the gap to the\n"
-             "# nearest neighbouring centre (the paper's rule).",
-    "spread": "# Centres are the Experiment-1 means per direction of movement (an outer one moved out where it lies\n"
-              "# too near straight walking); neighbouring terms cross where the two directions' Experiment-1\n"
-              "# distributions are equally likely, at least 1.64 sd of the middle one from its centre (the spread rule).",
-}
-SOURCE_TEXT = {
-    "sensor": "# Torque terms on the sensor's yaw torque (the paper's input).",
-    "grip": "# Torque terms on the working hand's grip torque: Neutral is the relaxed hand (0), Negative and\n"
-            "# Positive the deliberate twist (turning minus straight walking in Experiment 1).",
-}
-
-
-def profile_yaml(prof, source, width_rule="paper"):
-    rule = width_rule
-    lines = ["# fuzzy_walker user profile written by `calibrate` from %s." % source,
-             RULE_TEXT[rule], SOURCE_TEXT[prof.get("torque_source", "sensor")],
-             "# Angles in deg, torques in N m. Load with walker.launch profile:=THIS.",
-             "side: %s" % prof["side"], "torque_source: %s" % prof.get("torque_source", "sensor")]
-    for k in ("angle_low", "angle_middle", "angle_high", "torque_negative", "torque_neutral", "torque_positive"):
-        lines.append("%s_center: %.4f" % (k, prof[k + "_center"]))
-        lines.append("%s_width: %.4f" % (k, prof[k + "_width"]))
-    for k in sorted(x for x in prof if x.startswith("rule_")):
-        lines.append("%s: %d  # differs from the paper's table (see analysis.GRIP_RULES)" % (k, prof[k]))
-    return "\n".join(lines) + "\n"
-
-
 # ------------------------------------------------------------------ bags
 
-def read_bag(path, extra=()):
-    """The analysis inputs from a bag (read-only), keyed as analyse() wants, plus raw messages of `extra`
-    topics as (bag time, message) lists. Raises AnalysisError naming any missing topic."""
+def read_bag(path, extra=(), require=True):
+    """The analysis inputs from a bag (read-only), keyed as analyse() wants, plus every message of the `extra`
+    topics as (bag time, message) lists. Raises AnalysisError naming any missing input topic, unless require is
+    False (then its series is empty)."""
     import rosbag  # only here, so the statistics import without ROS
 
     with rosbag.Bag(path, "r") as bag:
         info = bag.get_type_and_topic_info().topics
         missing = [t for t in topics.ANALYSIS.values() if t not in info or info[t].message_count == 0]
-        if missing:
+        if missing and require:
             raise AnalysisError("%s lacks the topic(s) %s (needs %s); was it recorded from the walker graph?"
                                 % (path, ", ".join(missing), ", ".join(topics.ANALYSIS.values())))
         s = {k: ([], []) for k in ("angle", "torque", "grip", "speed", "yaw_rate")}
         raw = {t: [] for t in extra}
         for topic, msg, t in bag.read_messages(topics=list(topics.ANALYSIS.values()) + list(extra)):
+            if topic in raw:
+                raw[topic].append((t.to_sec(), msg))
             if topic == topics.ANALYSIS["abduction"]:
                 if msg.valid and math.isfinite(msg.angle_raw_deg):
                     s["angle"][0].append(msg.header.stamp.to_sec())
@@ -459,31 +288,32 @@ def read_bag(path, extra=()):
                     s["grip"][0].append(msg.header.stamp.to_sec())
                     s["grip"][1].append(msg.grip_torque)
             elif topic == topics.ODOM:
-                if not (math.isfinite(msg.twist.twist.linear.x) and math.isfinite(msg.twist.twist.angular.z)):
-                    continue
-                st = msg.header.stamp.to_sec()
-                s["speed"][0].append(st)
-                s["speed"][1].append(msg.twist.twist.linear.x)
-                s["yaw_rate"][0].append(st)
-                s["yaw_rate"][1].append(msg.twist.twist.angular.z)
-            if topic in raw:
-                raw[topic].append((t.to_sec(), msg))
+                if math.isfinite(msg.twist.twist.linear.x) and math.isfinite(msg.twist.twist.angular.z):
+                    st = msg.header.stamp.to_sec()
+                    s["speed"][0].append(st)
+                    s["speed"][1].append(msg.twist.twist.linear.x)
+                    s["yaw_rate"][0].append(st)
+                    s["yaw_rate"][1].append(msg.twist.twist.angular.z)
     return {k: (np.array(a), np.array(b)) for k, (a, b) in s.items()}, raw
 
 
-def read_sessions(paths):
-    """The analysis inputs of one participant's session recorded in several bags (one per trial, or a few
-    sessions): their times do not overlap, so the series concatenate, in time order."""
+def merge_series(series):
+    """The analysis inputs of several recordings of one participant (read_bag's first part each: one per trial,
+    or a few sessions), whose times do not overlap, as one recording in time order."""
     merged = None
-    for path in paths:
-        series, _ = read_bag(path)
+    for one in series:
         if merged is None:
-            merged = series
+            merged = one
         else:
-            merged = {k: tuple(np.concatenate([merged[k][i], series[k][i]]) for i in (0, 1)) for k in merged}
+            merged = {k: tuple(np.concatenate([merged[k][i], one[k][i]]) for i in (0, 1)) for k in merged}
     if merged is None:
         raise AnalysisError("no recording given")
     for k, (t, v) in merged.items():
         order = np.argsort(t, kind="stable")
         merged[k] = (t[order], v[order])
     return merged
+
+
+def read_sessions(paths):
+    """The analysis inputs of one participant's session recorded in several bags (merge_series)."""
+    return merge_series(read_bag(path)[0] for path in paths)

@@ -16,8 +16,8 @@ import argparse
 import os
 import sys
 
-from fuzzy_walker import analysis
-from fuzzy_walker.report import format_table1, format_table2, format_terms
+from fuzzy_walker import analysis, calibration
+from fuzzy_walker.tables import format_table1, format_table2, format_terms
 
 
 def main(argv=None):
@@ -26,9 +26,9 @@ def main(argv=None):
     ap.add_argument("--side", choices=("right", "left"), required=True, help="the working arm")
     ap.add_argument("--out", required=True, help="profile YAML to write (config/users/ format)")
     ap.add_argument("--force", action="store_true", help="overwrite --out if it exists")
-    ap.add_argument("--width-rule", choices=analysis.WIDTH_RULES, default="paper",
+    ap.add_argument("--width-rule", choices=calibration.WIDTH_RULES, default="paper",
                     help="term widths: a third of the gap (paper) or from the directions' spread (spread)")
-    ap.add_argument("--torque-source", choices=analysis.TORQUE_SOURCES, default="sensor",
+    ap.add_argument("--torque-source", choices=calibration.TORQUE_SOURCES, default="sensor",
                     help="the torque the terms are on: the sensor's (paper) or the hand's own at its grip")
     for k, v in analysis.DEFAULTS.items():
         ap.add_argument("--" + k.replace("_", "-"), type=type(v), default=v, help="analysis parameter (default %s)" % v)
@@ -49,7 +49,7 @@ def main(argv=None):
     try:
         merged = analysis.read_sessions(a.bags)
         result = analysis.analyse(merged, side=a.side, params=params)
-        prof = analysis.profile_from(result, a.width_rule, a.torque_source)
+        prof = calibration.profile_from(result, a.width_rule, a.torque_source)
     except analysis.AnalysisError as e:
         print("calibrate: %s" % e, file=sys.stderr)
         return 3
@@ -63,7 +63,7 @@ def main(argv=None):
     print(format_terms({"session": result}))
     tmp = out + ".tmp"
     with open(tmp, "w") as f:
-        f.write(analysis.profile_yaml(prof, ", ".join(os.path.basename(b) for b in a.bags), a.width_rule))
+        f.write(calibration.profile_yaml(prof, ", ".join(os.path.basename(b) for b in a.bags), a.width_rule))
     os.replace(tmp, out)
     print("calibrate: wrote %s" % a.out)
     return 0

@@ -21,13 +21,12 @@ Exit status: 0 done (or quit between trials), 2 bad usage, 3 the calibration ref
 """
 import argparse
 import json
-import math
 import os
 import re
 import sys
 import time
 
-from fuzzy_walker import analysis, graph, report, topics, walker_client
+from fuzzy_walker import analysis, calibration, graph, report, tables, topics, walker_client
 from fuzzy_walker.controllers import CONVENTIONAL, fuzzy_params
 from fuzzy_walker.keys import Quit, ScriptKeys, TerminalKeys
 from fuzzy_walker.manifest import CONTROLLERS, Manifest
@@ -108,7 +107,7 @@ class Session:
             self.likert("PC")
         self.m.data["phase"] = "done"
         self.m.save()
-        text = write_report(self.folder)
+        text = report.write_session_report(self.folder)
         self.say(text)
         self.say("session: done; report %s" % os.path.join(self.folder, "report.md"))
         return EXIT_OK
@@ -224,10 +223,10 @@ class Session:
             if not bags:
                 raise analysis.AnalysisError("no Experiment-1 trial was kept")
             result = analysis.analyse(analysis.read_sessions(bags), side=self.side)
-            self.say(report.format_table1({self.m.data["participant"]: result}))
-            self.say(report.format_table2({self.m.data["participant"]: result}))
-            self.say(report.format_terms({self.m.data["participant"]: result}))
-            prof = analysis.profile_from(result, opts["width_rule"], opts["torque_source"])
+            self.say(tables.format_table1({self.m.data["participant"]: result}))
+            self.say(tables.format_table2({self.m.data["participant"]: result}))
+            self.say(tables.format_terms({self.m.data["participant"]: result}))
+            prof = calibration.profile_from(result, opts["width_rule"], opts["torque_source"])
         except analysis.AnalysisError as e:
             self.m.data["phase"] = "refused"
             self.m.data["refusal"] = str(e)
@@ -235,7 +234,7 @@ class Session:
             self.say("session: the calibration is refused, so there is no Experiment 2: %s" % e)
             return False
         path = os.path.join(self.folder, "profile.yaml")
-        write_atomic(path, analysis.profile_yaml(prof, "session %s, Experiment 1 (%d trials)" % (
+        write_atomic(path, calibration.profile_yaml(prof, "session %s, Experiment 1 (%d trials)" % (
             self.m.data["participant"], len(bags)), opts["width_rule"]))
         self.say("session: profile written: %s" % path)
         key = self.keys.choose("[y] load this profile into the running controller and start Experiment 2   "
@@ -251,100 +250,6 @@ class Session:
         return True
 
 
-# ------------------------------------------------------------------ the report
-
-def read_trial(path):
-    import rosbag
-    want = {t: [] for t in topics.SESSION_REPORT}
-    with rosbag.Bag(path) as bag:
-        for topic, msg, t in bag.read_messages(topics=list(want)):
-            stamp = msg.header.stamp.to_sec() if topic in (topics.HANDLE, topics.ODOM) else t.to_sec()
-            want[topic].append((stamp, msg))
-    return want
-
-
-def write_report(folder):
-    """report.md (and its figures) from the session folder alone: the manifest, the bags and the profile."""
-    m = Manifest.load(folder)
-    d = m.data
-    pid, side = d["participant"], d["side"]
-    lines = ["# Session %s" % pid, "",
-             "Participant %s, working arm %s, tasks %s, %d repetition(s), started %s; phase: %s." % (
-                 pid, side, ",".join(d["tasks"]), d["repetitions"], d["created"], d["phase"]), ""]
-    exp1 = m.kept(1)
-    result = None
-    try:
-        result = analysis.analyse(analysis.read_sessions([os.path.join(folder, a["bag"]) for a in exp1]), side=side)
-    except analysis.AnalysisError as e:
-        lines += ["Experiment 1 cannot be analysed: %s" % e, ""]
-    if result is not None:
-        lines += ["## Experiment 1 (conventional controller)", "", report.format_table1({pid: result}),
-                  report.format_table2({pid: result}), report.format_terms({pid: result})]
-    cal = d.get("calibration")
-    if cal:
-        lines += ["Profile in Experiment 2: `%s` (%s widths, %s torque)." % (cal["file"], cal["width_rule"],
-                                                                           cal["torque_source"]), ""]
-    elif d.get("refusal"):
-        lines += ["The calibration was refused, so there was no Experiment 2: %s" % d["refusal"], ""]
-    trials, safety, torque_src = {}, {}, None
-    for a in m.kept():
-        rec = read_trial(os.path.join(folder, a["bag"]))
-        grip_ok = any(math.isfinite(msg.grip_torque) for _, msg in rec["/ft/handle"])
-        src = "grip" if grip_ok else "sensor"
-        torque_src = src if torque_src in (None, src) else "mixed"
-        tr = report.trial_from_recording(rec["/ft/handle"], rec["/base/odom"], rec["/cmd/safe"], a["task"],
-                                         a["controller"], pid, src)
-        if tr is not None:
-            trials.setdefault(a["controller"], {})[(a["task"], a["repetition"])] = tr
-        safety.setdefault(a["controller"], []).extend(rec["/safety/state"])
-    ctrls = [c for c in ("CC", "PC") if c in trials]
-    t3 = {pid: {}}
-    motion, first = {}, {}
-    for c in ("CC", "PC"):
-        for dd in "LSR":
-            t3[pid][(dd, c)] = report.table3_entry(trials.get(c, {}), dd)
-        for task, mm in report.motion_metrics(trials.get(c, {})).items():
-            motion.setdefault((pid, task), {})[c] = mm
-        for (task, rep), tr in sorted(trials.get(c, {}).items(), reverse=True):  # the first kept repetition
-            first.setdefault(task, {}).setdefault(pid, {})[c] = tr
-    lines += ["## Experiment 2 (the fuzzy controller) against Experiment 1", "",
-              "Wrist torque: %s." % {"grip": "the grip torque ft/handle grip_torque, the working hand's own torque "
-                                             "about its grip (the sensor's minus the push's lever arm)",
-                                     "sensor": "the sensor's z torque ft/handle yaw_torque (no grip torque recorded)",
-                                     "mixed": "the grip torque where recorded, otherwise the sensor's z torque",
-                                     None: "none recorded"}[torque_src], "",
-              report.format_table3(t3, ["CC", "PC"], side),
-              report.format_motion(motion, ["CC", "PC"]),
-              report.format_safety({(pid, c): report.safety_fractions(sorted(safety[c], key=lambda x: x[0]))
-                                    for c in ctrls})]
-    lines += ["**Comfort** (the participant's Likert rating, 1 very uncomfortable - 5 very comfortable).", "",
-              "| Controller | rating |", "|---|---|"]
-    lines += ["| %s | %s |" % (CONTROLLERS[c], d["likert"].get(c, "not asked")) for c in ("CC", "PC")]
-    lines += ["", "## Trials", "", "| trial | attempt | controller | status | duration [s] | notes / reason |",
-              "|---|---|---|---|---|---|"]
-    for a in d["attempts"]:
-        dur = "%.1f" % (a["end"] - a["start"]) if a.get("end") else "-"
-        lines.append("| %s | %d | %s | %s | %s | %s |" % (a["id"], a["attempt"], a["controller"], a["status"], dur,
-                                                          "; ".join(x for x in (a.get("notes"), a.get("reason")) if x)
-                                                          or "-"))
-    figures = []
-    for task in d["tasks"]:
-        if task in first:
-            for what in ("heading", "torque", "path"):
-                figures.append(report.plot_task(folder, task, first[task], what, "session %s" % pid, "participant"))
-    lines += ["", "## Figures", "", "Path from the base's odometry against the paper's course laid out from the "
-              "start pose (only as good as the odometry and the course on the floor).", ""]
-    lines += ["![%s](%s)" % (f, f) for f in figures]
-    text = "\n".join(lines) + "\n"
-    write_atomic(os.path.join(folder, "report.md"), text)
-    summary = {"participant": pid, "trials": [(a["id"], a["attempt"]) for a in m.kept()],
-               "table3": {"%s-%s" % k: v for k, v in t3[pid].items()},
-               "motion": {"%s-%s" % k: v for k, v in motion.items()}, "likert": d["likert"],
-               "torque": torque_src, "phase": d["phase"]}
-    write_atomic(os.path.join(folder, "summary.json"), json.dumps(summary, indent=1, default=float))
-    return text
-
-
 # ------------------------------------------------------------------ entry point
 
 def main(argv=None):
@@ -357,9 +262,9 @@ def main(argv=None):
     ap.add_argument("--resume", metavar="DIR", help="continue the session in DIR")
     ap.add_argument("--report", metavar="DIR", help="write DIR's report again from its folder and exit")
     ap.add_argument("--script", help="the experimenter's keys from this file (tests, demonstrations)")
-    ap.add_argument("--width-rule", choices=analysis.WIDTH_RULES, default="spread",
+    ap.add_argument("--width-rule", choices=calibration.WIDTH_RULES, default="spread",
                     help="the calibration's term widths (default spread; paper: a third of the gap)")
-    ap.add_argument("--torque-source", choices=analysis.TORQUE_SOURCES, default="grip",
+    ap.add_argument("--torque-source", choices=calibration.TORQUE_SOURCES, default="grip",
                     help="the torque the fuzzy terms are on (default grip; sensor: the paper's)")
     ap.add_argument("--record-skeleton", action="store_true", help="also record body/skeleton (off: privacy)")
     ap.add_argument("--min-free-mb", type=int, default=DEFAULT_MIN_FREE_MB,
@@ -372,7 +277,7 @@ def main(argv=None):
         if not a.script and not sys.stdin.isatty():
             ap.error("the experimenter's keys come from a terminal, or from a file with --script")
     if a.report:
-        print(write_report(os.path.abspath(a.report)))
+        print(report.write_session_report(os.path.abspath(a.report)))
         return EXIT_OK
     if a.resume:
         folder = os.path.abspath(a.resume)

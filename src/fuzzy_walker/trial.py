@@ -34,11 +34,11 @@ import time
 import numpy as np
 import yaml
 
-from fuzzy_walker import analysis, graph, report, topics, walker_client
+from fuzzy_walker import analysis, calibration, graph, report, topics, walker_client
 from fuzzy_walker.controllers import ABLATION, CONVENTIONAL, DEFAULT_ABDUCTION_WINDOW, VARIANTS
 from fuzzy_walker.paths import package_file
 from fuzzy_walker.recording import Recorder
-from fuzzy_walker.runfolder import RecordingFailed, new_run_folder
+from fuzzy_walker.runfolder import RecordingFailed, new_run_folder, write_atomic
 from fuzzy_walker.sim import model
 from fuzzy_walker.sim.camera import SimCamera
 from fuzzy_walker.sim.skeleton import body18, in_frame, skeleton_message
@@ -361,11 +361,7 @@ def run_seeds(args, argv):
             log("trial: seed %d gave no summary (exit %d)" % (seed, code))
     if not summaries:
         return rc or 1
-    text = "# Simulated walker trials over seeds\n\n" + report.format_seeds(report.aggregate(summaries),
-                                                                         [s["seed"] for s in summaries])
-    with open(os.path.join(root, "seeds.md"), "w") as f:
-        f.write(text)
-    print(text, flush=True)
+    print(report.write_seeds_report(root, summaries), flush=True)
     log("trial: over seeds: %s" % os.path.join(root, "seeds.md"))
     return rc
 
@@ -423,15 +419,14 @@ def protocol(args, out):
         for v in args.variants:
             rule, source = VARIANTS[v].rule, VARIANTS[v].source
             try:
-                profiles[(u, v)] = analysis.profile_from(exp1[u], rule, source)
+                profiles[(u, v)] = calibration.profile_from(exp1[u], rule, source)
             except analysis.AnalysisError as e:
                 log("trial: user %d: Experiment 1 cannot calibrate %s: %s" % (u, v, e))
                 incomplete.append("user %d: no %s thresholds, so no %s trials (%s)" % (u, v, v, e))
                 incomplete_by[(u, v)] = len(tasks) * reps
                 continue
             path = os.path.join(out, "thresholds", "user%d_%s.yaml" % (u, v))
-            with open(path, "w") as f:
-                f.write(analysis.profile_yaml(profiles[(u, v)], os.path.basename(bags["CC"][u]), rule))
+            write_atomic(path, calibration.profile_yaml(profiles[(u, v)], os.path.basename(bags["CC"][u]), rule))
             log("trial: user %d %s thresholds -> %s" % (u, v, path))
     for u in users:
         for v in args.variants:
@@ -445,114 +440,10 @@ def protocol(args, out):
         "%.1f s wall in all, and ran on without it %d time(s)" % (
             r.sim_time_total, time.monotonic() - wall_start, r.sim_time_total / max(1e-9, time.monotonic() - wall_start),
             r.graph.ticks, r.graph.wall, r.graph.lost))
-    text = write_report(out, args, exp1, bags, raw, incomplete, incomplete_by)
+    text = report.write_trial_report(out, args, exp1, bags, raw, incomplete, incomplete_by)
     print(text, flush=True)
     log("trial: report %s" % os.path.join(out, "report.md"))
     return True
-
-
-def write_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=None):
-    """raw_by_bag: the report topics already read, keyed (controller, user); other bags are read here."""
-    incomplete_by = incomplete_by or {}
-    ctrls = ["CC"] + args.variants
-    nan_entry = {"mean": float("nan"), "sd": float("nan"), "abs": float("nan"), "n": 0}
-    t3, motion, first, safety, stops, adaptation = {}, {}, {}, {}, {}, {}
-    for u in args.users:
-        t3[u] = {}
-        for ctrl in ctrls:
-            if u not in bags[ctrl]:
-                for d in "LSR":
-                    t3[u][(d, ctrl)] = dict(nan_entry)
-                continue
-            raw = raw_by_bag.get((ctrl, u)) or analysis.read_bag(bags[ctrl][u], extra=topics.TRIAL_REPORT)[1]
-            safety[(u, ctrl)] = report.safety_fractions(raw["/safety/state"])
-            trials = report.trials_from(raw["/sim/user"], raw["/cmd/safe"])
-            stops[(u, ctrl)] = report.false_stops(trials, raw["/safety/state"])
-            adapted = report.adaptation_summary(raw.get("/controller/state", []))
-            if adapted is not None and ctrl != "CC":
-                adaptation[(u, ctrl)] = adapted
-            for d in "LSR":
-                t3[u][(d, ctrl)] = report.table3_entry(trials, d)
-            for task, m in report.motion_metrics(trials).items():
-                motion.setdefault((u, task), {})[ctrl] = m
-            for (task, rep), d in trials.items():
-                if rep == 1:
-                    first.setdefault(task, {}).setdefault(u, {})[ctrl] = d
-    figures = []
-    for task in args.tasks:
-        for what in ("heading", "torque", "path"):
-            if task in first:
-                figures.append(report.plot_task(out, task, first[task], what))
-    lowered = {}
-    for v in args.variants:
-        verdict = []
-        for u in args.users:
-            for d in ("S", "R"):
-                cc, pc = t3[u][(d, "CC")]["abs"], t3[u][(d, v)]["abs"]
-                verdict.append((u, d, bool(np.isfinite(cc) and np.isfinite(pc) and pc < cc)))
-        lowered[v] = (all(ok for _, _, ok in verdict),
-                      ["user %s %s" % (u, d) for u, d, ok in verdict if not ok])
-    goal = [v for v in args.variants if v != "PC-paper"]
-    target_rows = {v: report.targets(t3, motion, incomplete_by, args.users, v) for v in goal}
-    lines = ["# Simulated walker trials",
-             "",
-             "**These figures come from a simulation**, not from people: virtual one-handed users "
-             "(config/sim/virtual_users.yaml, built from the paper's Tables I and III) walking a simulated Ranger "
-             "Mini V3, measured by a simulated Axia80 and camera, through the real fuzzy_walker nodelets. They "
-             "show what the stack does with such users, not what a participant would feel.",
-             "",
-             "Run: `%s`, %d repetition(s) per task, users %s, tasks %s, seed %d, clock %.1fx real time." % (
-                 " ".join(sys.argv), args.reps, ",".join(map(str, args.users)), ",".join(args.tasks), args.seed,
-                 args.speed),
-             "", "Controllers: CC, the conventional torque-only admittance law (Experiment 1); %s." % "; ".join(
-                 "%s, the fuzzy law with %s" % (v, VARIANTS[v].describe()) for v in args.variants),
-             "", "Posture drift after calibration (Experiment 2 only): %s." % (
-                 "%.2f deg/min, carried over each session's trials" % args.posture_drift if args.posture_drift
-                 else "none (the default)"),
-             "", "## Experiment 1 (conventional controller)", "",
-             report.format_table1({u: exp1[u] for u in args.users if u in exp1}),
-             report.format_table2({u: exp1[u] for u in args.users if u in exp1}),
-             "Thresholds derived per user and variant: `thresholds/userN_<variant>.yaml`.", ""]
-    lines += [report.format_terms({u: exp1[u] for u in args.users if u in exp1},
-                                  sorted({(VARIANTS[v].rule, VARIANTS[v].source) for v in args.variants}))]
-    lines += ["## Experiment 2 (the fuzzy controllers with those thresholds)", "",
-              report.format_table3(t3, ctrls)]
-    for v in args.variants:
-        ok, missed = lowered[v]
-        lines.append("%s lowers the mean |wrist torque| for the straight and right-turn tasks for every user: **%s**."
-                     % (v, "yes" if ok else "no: " + ", ".join(missed)))
-    lines += ["", report.format_motion(motion, ctrls), report.format_safety(safety, stops),
-              report.format_adaptation(adaptation)]
-    for v in goal:
-        lines.append(report.format_targets(target_rows[v], v))
-    lines += ["## Figures", ""]
-    lines += ["![%s](%s)" % (f, f) for f in figures]
-    if incomplete:
-        lines += ["", "## Not completed", "",
-                  "The trial time limit (40 s + 8 s per metre of course) passed before the walker crossed the "
-                  "finish line within 1 m of the course, or Experiment 1 gave no usable thresholds:", ""]
-        lines += ["- " + f for f in incomplete]
-    text = "\n".join(lines) + "\n"
-    with open(os.path.join(out, "report.md"), "w") as f:
-        f.write(text)
-    summary = {"users": args.users, "tasks": args.tasks, "repetitions": args.reps, "seed": args.seed,
-               "controllers": ctrls, "not_completed": incomplete,
-               "not_completed_by": {"%s-%s" % k: n for k, n in incomplete_by.items()},
-               "lowers_S_and_R_for_every_user": {v: lowered[v][0] for v in args.variants},
-               "targets": {v: [{"target": t, "user": u, "met": m, "figure": f} for t, u, m, f in target_rows[v]]
-                           for v in goal},
-               "table1": {u: {d: exp1[u]["table1"][d]["angle"] for d in "LSR"} for u in exp1},
-               "table2": {u: {k: exp1[u]["table2"][k]["mean"] for k in ("SL", "SR")} for u in exp1},
-               "table3": {u: {"%s-%s" % k: v for k, v in t3[u].items()} for u in t3},
-               "motion": {"%s-%s" % k: v for k, v in motion.items()},
-               "safety": {"%s-%s" % k: v for k, v in safety.items()},
-               "false_stops": {"%s-%s" % k: v for k, v in stops.items()},
-               "adaptation": {"%s-%s" % k: v for k, v in adaptation.items()},
-               "posture_drift": args.posture_drift,
-               "false_stop_count": sum(len(v) for v in stops.values())}
-    with open(os.path.join(out, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=1, default=float)
-    return text
 
 
 def main():

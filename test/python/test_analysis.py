@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from fuzzy_walker import analysis
+from fuzzy_walker import analysis, calibration
 
 RNG = np.random.default_rng(11)
 
@@ -149,7 +149,7 @@ def test_analysis_recovers_the_session():
     assert r["table1"]["t_SR"]["t"] > 10 and r["table1"]["t_SR"]["p"] < 0.05
     assert r["table2"]["SL"]["mean"] > 0.8 and r["table2"]["SR"]["mean"] > 0.8
     assert r["table2"]["SL"]["trials"] == 2
-    prof = analysis.profile_from(r)
+    prof = calibration.profile_from(r)
     assert prof["angle_low_center"] < prof["angle_middle_center"] < prof["angle_high_center"]
     assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=1.0)
     gap = prof["angle_middle_center"] - prof["angle_low_center"]
@@ -161,13 +161,13 @@ def test_left_arm_profile_puts_the_left_turn_angle_low():
     # a left arm abducts when turning right (towards the impaired side)
     left_arm = {"L": 16.0, "S": 22.0, "R": 31.0}
     s = synthetic_session(angles=left_arm)
-    prof = analysis.profile_from(analysis.analyse(s, side="left"))
+    prof = calibration.profile_from(analysis.analyse(s, side="left"))
     assert prof["side"] == "left"
     assert prof["angle_low_center"] == pytest.approx(left_arm["L"], abs=1.0)
     assert prof["angle_high_center"] == pytest.approx(left_arm["R"], abs=1.0)
     assert prof["torque_negative_center"] < 0 < prof["torque_positive_center"]  # torque is not mirrored
     with pytest.raises(analysis.AnalysisError, match="do not separate"):
-        analysis.profile_from(analysis.analyse(s, side="right"))
+        calibration.profile_from(analysis.analyse(s, side="right"))
     with pytest.raises(analysis.AnalysisError, match="side"):
         analysis.analyse(s, side="both")
 
@@ -179,7 +179,7 @@ def test_analysis_refuses_sessions_it_cannot_calibrate():
         analysis.analyse(s)
     r = analysis.analyse(synthetic_session(kinds=("SL", "S")))
     with pytest.raises(analysis.AnalysisError, match="no samples"):
-        analysis.profile_from(r)  # no right turn in the session
+        calibration.profile_from(r)  # no right turn in the session
     s = synthetic_session()
     s["speed"] = (s["speed"][0], np.zeros_like(s["speed"][1]))
     with pytest.raises(analysis.AnalysisError, match="no trial"):
@@ -189,12 +189,12 @@ def test_analysis_refuses_sessions_it_cannot_calibrate():
     for k, v in (("L", 20.02), ("S", 20.0), ("R", 19.99)):
         r["table1"][k]["angle"] = (v, 1.0)
     with pytest.raises(analysis.AnalysisError, match="too close together"):
-        analysis.profile_from(r)
+        calibration.profile_from(r)
     # a pair that does not separate is named, with how far it is off
     for k, v in (("L", 20.2), ("S", 20.6), ("R", 18.0)):
         r["table1"][k]["angle"] = (v, 1.0)
     with pytest.raises(analysis.AnalysisError, match=r"L 20.20 is not above S 20.60 deg \(short by 0.40 deg\)"):
-        analysis.profile_from(r, width_rule="spread")
+        calibration.profile_from(r, width_rule="spread")
 
 
 # ------------------------------------------------------------------ the spread rule and the grip terms
@@ -202,7 +202,7 @@ def test_analysis_refuses_sessions_it_cannot_calibrate():
 @pytest.mark.parametrize("m1,s1,m2,s2", [(0.0, 1.0, 4.0, 1.0), (20.0, 1.5, 27.0, 4.0), (20.0, 4.0, 27.0, 1.2),
                                          (-2.0, 0.4, 0.0, 0.9)])
 def test_crossover_is_where_the_two_distributions_are_equally_likely(m1, s1, m2, s2):
-    x = analysis.crossover(m1, s1, m2, s2)
+    x = calibration.crossover(m1, s1, m2, s2)
     assert m1 < x < m2
     assert stats.norm.pdf(x, m1, s1) == pytest.approx(stats.norm.pdf(x, m2, s2), rel=1e-9)
     if s1 == s2:
@@ -212,7 +212,7 @@ def test_crossover_is_where_the_two_distributions_are_equally_likely(m1, s1, m2,
 def test_crossover_falls_back_to_equal_distance_in_sds_when_one_distribution_dominates():
     # the wide one is more likely everywhere between the means: no equal-likelihood point there
     assert all(stats.norm.pdf(x, 0.5, 5.0) > stats.norm.pdf(x, 0.0, 10.0) for x in np.linspace(0.0, 0.5, 11))
-    x = analysis.crossover(0.0, 10.0, 0.5, 5.0)
+    x = calibration.crossover(0.0, 10.0, 0.5, 5.0)
     assert x == pytest.approx((0.0 * 5.0 + 0.5 * 10.0) / 15.0)
 
 
@@ -222,13 +222,13 @@ def gauss(x, c, w):
 
 def test_spread_rule_terms_cross_at_the_equal_likelihood_points():
     r = analysis.analyse(synthetic_session(angle_sd={"S": 2.5}))
-    prof = analysis.profile_from(r, width_rule="spread")
+    prof = calibration.profile_from(r, width_rule="spread")
     t1 = r["table1"]
     middle = []
     sd_s = t1["S"]["angle_raw"][1]
     for lo, hi, a, b in (("low", "middle", "R", "S"), ("middle", "high", "S", "L")):
         # the spreads are the unsmoothed angle's; no crossover nearer Middle than 1.64 of its sd
-        x = analysis.crossover(t1[a]["angle"][0], t1[a]["angle_raw"][1], t1[b]["angle"][0], t1[b]["angle_raw"][1])
+        x = calibration.crossover(t1[a]["angle"][0], t1[a]["angle_raw"][1], t1[b]["angle"][0], t1[b]["angle_raw"][1])
         mid = t1["S"]["angle"][0]
         x = min(x, mid - 1.64 * sd_s) if a == "R" else max(x, mid + 1.64 * sd_s)
         mu = [gauss(x, prof["angle_%s_center" % n], prof["angle_%s_width" % n]) for n in (lo, hi)]
@@ -247,10 +247,10 @@ def test_spread_rule_terms_cross_at_the_equal_likelihood_points():
 def test_spread_rule_keeps_a_wide_straight_posture_in_middle():
     # straight walking spreads 2.5 deg: the paper's rule (a third of the gap) lets it reach into High and Low
     r = analysis.analyse(synthetic_session(angle_sd={"S": 2.5}))
-    paper = analysis.profile_from(r)
-    spread = analysis.profile_from(r, width_rule="spread")
-    lo_p, hi_p = analysis.straight_misfires(r, paper)
-    lo_s, hi_s = analysis.straight_misfires(r, spread)
+    paper = calibration.profile_from(r)
+    spread = calibration.profile_from(r, width_rule="spread")
+    lo_p, hi_p = calibration.straight_misfires(r, paper)
+    lo_s, hi_s = calibration.straight_misfires(r, spread)
     assert hi_p > 0.02 and lo_p > 0.02
     assert hi_s < hi_p / 2 and lo_s < lo_p / 2
     assert spread["angle_middle_width"] > paper["angle_middle_width"]
@@ -264,20 +264,20 @@ def test_spread_rule_calibrates_a_turn_posture_that_does_not_separate_from_strai
     # right turns with the straight posture (0.05 deg apart): the paper's rule gives Low and Middle a width of
     # 0.017 deg each; the spread rule keeps straight walking in Middle and moves Low out beyond its spread
     r = analysis.analyse(synthetic_session(angles={"L": 31.0, "S": 22.0, "R": 21.95}, angle_sd={"S": 1.5}))
-    paper = analysis.profile_from(r)
-    spread = analysis.profile_from(r, width_rule="spread")
+    paper = calibration.profile_from(r)
+    spread = calibration.profile_from(r, width_rule="spread")
     assert paper["angle_middle_width"] < 0.1
     sd_s = r["table1"]["S"]["angle_raw"][1]
     assert spread["angle_low_center"] <= spread["angle_middle_center"] - 2 * 1.64 * sd_s + 1e-3
-    lo, hi = analysis.straight_misfires(r, spread)
+    lo, hi = calibration.straight_misfires(r, spread)
     assert lo < 0.08 and hi < 0.08, (lo, hi)
-    assert analysis.straight_misfires(r, paper)[0] > 0.3
+    assert calibration.straight_misfires(r, paper)[0] > 0.3
 
 
 def test_grip_terms_are_the_relaxed_hand_and_the_deliberate_twist():
     r = analysis.analyse(synthetic_session())
-    sensor = analysis.profile_from(r)
-    grip = analysis.profile_from(r, torque_source="grip")
+    sensor = calibration.profile_from(r)
+    grip = calibration.profile_from(r, torque_source="grip")
     assert sensor["torque_source"] == "sensor" and grip["torque_source"] == "grip"
     # on the grip torque a deliberate left twist at Middle turns left (the paper's table: Straight)
     assert grip["rule_middle_positive"] == 3 and "rule_middle_positive" not in sensor
@@ -296,9 +296,9 @@ def test_grip_terms_are_the_relaxed_hand_and_the_deliberate_twist():
     r2 = analysis.analyse(s)
     assert "grip" not in r2["table1"]["S"]
     with pytest.raises(analysis.AnalysisError, match="no grip torque"):
-        analysis.profile_from(r2, torque_source="grip")
+        calibration.profile_from(r2, torque_source="grip")
     with pytest.raises(analysis.AnalysisError, match="width_rule"):
-        analysis.profile_from(r, width_rule="thirds")
+        calibration.profile_from(r, width_rule="thirds")
 
 
 # ------------------------------------------------------------------ rosbags and the calibrate tool
@@ -360,7 +360,7 @@ def test_calibrate_writes_a_profile_and_leaves_the_bag_alone(tmp_path):
     assert prof["angle_low_center"] == pytest.approx(TRUE["angle"]["R"], abs=1.0)
     assert prof["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=0.25)
     # the same numbers as the library gives on the same data
-    lib = analysis.profile_from(analysis.analyse(analysis.read_bag(bag)[0]))
+    lib = calibration.profile_from(analysis.analyse(analysis.read_bag(bag)[0]))
     for k, v in lib.items():
         assert prof[k] == (pytest.approx(v, abs=1e-4) if isinstance(v, float) else v)
     # it does not overwrite without --force

@@ -1,10 +1,12 @@
-"""The report's three-way tables and the improved controller's target verdicts, on hand-made figures."""
+"""The reports' pieces on hand-made figures: the three-way tables, the improved controller's target verdicts, the
+tables over seeds, the adaptation's summary and a participant's trial measured from what the walker recorded."""
 import math
 
 import numpy as np
 import pytest
 
-from fuzzy_walker import report
+from fuzzy_walker import controllers, metrics, tables
+from fuzzy_walker.figures import COLOURS
 
 
 def entry(abs_):
@@ -28,7 +30,7 @@ def verdicts(rows):
 
 def test_targets_met():
     t3, motion = figures((0.5, 0.4, 1.2), {"S": 0.12, "SL": 0.15, "SR": 0.05}, 3.0)
-    v = verdicts(report.targets(t3, motion, {}, [1], "PC-improved"))
+    v = verdicts(tables.targets(t3, motion, {}, [1], "PC-improved"))
     assert all(met for met, _ in v.values()), v
     assert v["S |wrist torque| reduced >= 80 %"][1] == "90.0 %"
     assert v["R |wrist torque| reduced >= 80 %"][1] == "85.0 %"
@@ -37,7 +39,7 @@ def test_targets_met():
 def test_each_target_can_miss():
     # S reduced 75 %, L made worse, SL path 0.06 m worse than CC's, S yaw-rate sd above CC's, one trial missed
     t3, motion = figures((1.5, 1.0, 1.2), {"S": 0.10, "SL": 0.16, "SR": 0.10}, 4.5)
-    v = verdicts(report.targets(t3, motion, {(1, "PC-improved"): 1}, [1], "PC-improved"))
+    v = verdicts(tables.targets(t3, motion, {(1, "PC-improved"): 1}, [1], "PC-improved"))
     assert v["every trial completes"] == (False, "1 not completed")
     assert v["path error <= CC + 0.05 m"][0] is False and "SL" in v["path error <= CC + 0.05 m"][1]
     assert v["S |wrist torque| reduced >= 80 %"] == (False, "75.0 %")
@@ -50,7 +52,7 @@ def test_a_variant_without_trials_misses_every_target():
     t3, motion = figures((float("nan"),) * 3, {"S": math.nan, "SL": math.nan, "SR": math.nan}, math.nan)
     for task in motion:
         del motion[task]["PC-improved"]
-    rows = report.targets(t3, motion, {(1, "PC-improved"): 9}, [1], "PC-improved")
+    rows = tables.targets(t3, motion, {(1, "PC-improved"): 9}, [1], "PC-improved")
     assert not any(met for _, _, met, _ in rows)
 
 
@@ -59,18 +61,18 @@ def test_three_way_tables_have_a_column_per_controller():
     for d, v in zip("LSR", (0.9, 2.0, 4.0)):
         t3[1][(d, "PC-paper")] = entry(v)
     ctrls = ("CC", "PC-paper", "PC-improved")
-    table = report.format_table3(t3, ctrls)
+    table = tables.format_table3(t3, ctrls)
     head = [ln for ln in table.splitlines() if ln.startswith("| User")][0]
     assert head.count("|") - 1 == 1 + 9 + 2
     row = table.splitlines()[-1]
     assert "10.0 % / 50.0 % / 50.0 %" in row and "50.0 % / 90.0 % / 85.0 %" in row
-    m = report.format_motion(motion, ctrls)
+    m = tables.format_motion(motion, ctrls)
     assert "PC-paper time" in m and "PC-improved yaw-rate sd" in m and "n/a" in m  # PC-paper has no motion
 
 
 def summary(seed, pc_s_abs, not_completed=0):
     t3, motion = figures((0.5, pc_s_abs, 1.2), {"S": 0.12, "SL": 0.15, "SR": 0.05}, 3.0)
-    rows = report.targets(t3, motion, {(1, "PC-improved"): not_completed}, [1], "PC-improved")
+    rows = tables.targets(t3, motion, {(1, "PC-improved"): not_completed}, [1], "PC-improved")
     return {"seed": seed, "users": [1], "tasks": ["S", "SL", "SR"], "repetitions": 1,
             "controllers": ["CC", "PC-improved"],
             "table3": {"1": {"%s-%s" % k: v for k, v in t3[1].items()}},
@@ -81,12 +83,12 @@ def summary(seed, pc_s_abs, not_completed=0):
 
 
 def test_seeds_aggregate_to_mean_and_sd():
-    agg = report.aggregate([summary(1, 0.4), summary(2, 0.8, not_completed=1)])
+    agg = metrics.aggregate([summary(1, 0.4), summary(2, 0.8, not_completed=1)])
     a = agg[(1, "PC-improved")]
     assert a["reduction"]["S"] == [90.0, 80.0]
     assert a["completed"] == 5 and a["trials"] == 6
     assert a["ok"] == [95.0, 95.0]
-    text = report.format_seeds(agg, [1, 2])
+    text = tables.format_seeds(agg, [1, 2])
     assert "| 1 | PC-improved | 50.0 ± 0.0 | 85.0 ± 7.1 | 85.0 ± 0.0 |" in text
     assert "5/6" in text
     assert "seed 2: every trial completes (1 not completed)" in text
@@ -99,9 +101,8 @@ def test_seeds_aggregate_to_mean_and_sd():
 
 
 def test_every_variant_has_a_place_and_a_colour():
-    from fuzzy_walker import controllers
     for v in ["CC"] + list(controllers.VARIANTS):
-        assert v in report.CTRL_ORDER and v in report.COLOURS, v
+        assert v in controllers.ORDER and v in COLOURS, v
     assert set(controllers.ABLATION.split(",")) <= set(controllers.VARIANTS)
     # the ablation has each change on its own and all together, against the paper's law
     paper = controllers.VARIANTS["PC-paper"]
@@ -109,8 +110,7 @@ def test_every_variant_has_a_place_and_a_colour():
     alone = {v: [f for f in controllers.Variant._fields if getattr(controllers.VARIANTS[v], f) != getattr(paper, f)]
              for v in ("PC-grip", "PC-spread", "PC-adapt")}
     assert alone == {"PC-grip": ["source"], "PC-spread": ["rule"], "PC-adapt": ["adapt"]}
-    assert controllers.VARIANTS["PC-all"] == controllers.Variant("spread", "grip", True,
-                                                                 controllers.DEFAULT_ABDUCTION_WINDOW, 0.0)
+    assert controllers.VARIANTS["PC-all"] == controllers.Variant("spread", "grip", True, controllers.DEFAULT_ABDUCTION_WINDOW, 0.0)
 
 
 class State:
@@ -119,14 +119,14 @@ class State:
 
 
 def test_adaptation_summary_reads_the_controller_states():
-    assert report.adaptation_summary([(0.0, State(False, 0.0, False))]) is None  # off: nothing to report
+    assert metrics.adaptation_summary([(0.0, State(False, 0.0, False))]) is None  # off: nothing to report
     states = [(0.0, State(False, 0.0, False)), (1.0, State(True, 0.5, True)), (2.0, State(True, -1.5, False)),
               (3.0, State(True, 1.0, True)), (4.0, State(True, 1.2, False))]
-    a = report.adaptation_summary(states)
+    a = metrics.adaptation_summary(states)
     assert a == {"final_offset": 1.2, "max_offset": 1.5, "learning": 0.5}
-    text = report.format_adaptation({(3, "PC-all"): a})
+    text = tables.format_adaptation({(3, "PC-all"): a})
     assert "| 3 | PC-all | +1.20 | 1.50 | 50 % |" in text
-    assert report.format_adaptation({}) == ""
+    assert tables.format_adaptation({}) == ""
 
 
 def _odom(t, x, y, yaw, v, w):
@@ -141,7 +141,6 @@ def test_a_real_trial_is_measured_from_odometry_and_the_grip_torque():
     start, the turn is labelled L from the yaw rate, the course is finished, and the torque is the grip's."""
     import math as m
     from types import SimpleNamespace as N
-    from fuzzy_walker import report
     dt, odom, handle, cmd = 0.02, [], [], []
     x, y, yaw, t = 3.0, -2.0, m.radians(30), 0.0
     segments = [(1.0, 0.0, 0.0), (8.0, 0.5, 0.0), (m.pi, 0.0, 0.5), (8.4, 0.5, 0.0), (1.0, 0.0, 0.0)]
@@ -151,7 +150,7 @@ def test_a_real_trial_is_measured_from_odometry_and_the_grip_torque():
             handle.append((t, N(grip_torque=1.5 if w else -0.2, yaw_torque=9.0)))
             cmd.append((t, N(twist=N(angular=N(z=w)))))
             x, y, yaw, t = x + v * m.cos(yaw) * dt, y + v * m.sin(yaw) * dt, yaw + w * dt, t + dt
-    d = report.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07")
+    d = metrics.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07")
     assert abs(d["x"][-1] - 4.0) < 0.1 and abs(d["y"][-1] - 4.2) < 0.1  # relative to the start pose
     assert abs(m.degrees(d["yaw"][-1]) - 90.0) < 1.0
     assert np.abs(d["path_error"][d["steady"]]).max() < 0.1
@@ -161,9 +160,9 @@ def test_a_real_trial_is_measured_from_odometry_and_the_grip_torque():
     assert set(d["wrist"][turning & d["steady"]]) == {1.5, -0.2}
     assert np.median(d["wrist"][turning & d["steady"]]) == 1.5
     assert abs(d["completion_time"] - (8.0 + m.pi + 8.0)) < 0.2  # from the first motion to the finish line
-    e = report.table3_entry({("SL", 1): d}, "L")
+    e = metrics.table3_entry({("SL", 1): d}, "L")
     assert 1.3 < e["mean"] <= 1.5 and e["n"] > 100
-    sensor = report.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07", torque="sensor")
+    sensor = metrics.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07", torque="sensor")
     assert set(sensor["wrist"][sensor["steady"]]) == {9.0}
 
 
@@ -171,7 +170,6 @@ def test_non_finite_samples_of_a_real_trial_are_dropped_not_spread():
     """A NaN in the odometry, the torque or the command drops that sample; the trial's figures stay finite."""
     import math as m
     from types import SimpleNamespace as N
-    from fuzzy_walker import report
     odom, handle, cmd = [], [], []
     for i in range(800):  # 16 s straight at 0.5 m/s after 1 s standing
         t = i * 0.02
@@ -181,9 +179,9 @@ def test_non_finite_samples_of_a_real_trial_are_dropped_not_spread():
         odom.append(_odom(t, float("nan") if bad else x, 0.0, 0.0, v, float("nan") if bad else 0.0))
         handle.append((t, N(grip_torque=float("nan") if bad else -0.3, yaw_torque=0.0)))
         cmd.append((t, N(twist=N(angular=N(z=float("nan") if bad else 0.01 * (i % 3))))))
-    d = report.trial_from_recording(handle, odom, cmd, "S", "CC", "P07")
+    d = metrics.trial_from_recording(handle, odom, cmd, "S", "CC", "P07")
     assert np.isfinite(d["path_error"]).all() and np.isfinite(d["yaw_rate_sd"])
     assert np.isfinite(d["completion_time"]) and abs(d["completion_time"] - 10.0) < 0.1
     assert set(d["wrist"][d["steady"]]) == {-0.3}
-    assert report.trial_from_recording([(0.0, N(grip_torque=float("nan"), yaw_torque=0.0))], odom, cmd, "S", "CC",
+    assert metrics.trial_from_recording([(0.0, N(grip_torque=float("nan"), yaw_torque=0.0))], odom, cmd, "S", "CC",
                                        "P07") is None  # no usable torque at all

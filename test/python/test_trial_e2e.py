@@ -208,7 +208,7 @@ def test_grip_torque_from_the_simulated_sensor_is_the_users_wrist_torque(run):
 
 def test_no_false_stop_while_the_user_walks(run):
     """The virtual user's push and lean oscillate with gait; only a release or a fault may stop the walker
-    between the push's build-up and the finish line (report.false_stops)."""
+    between the push's build-up and the finish line (metrics.false_stops)."""
     rc, out, d = run
     s = json.load(open(os.path.join(d, "summary.json")))
     assert s["false_stop_count"] == 0, s["false_stops"]
