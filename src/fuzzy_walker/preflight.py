@@ -10,7 +10,6 @@ Exit status: 0 all PASS, 1 any FAIL, 2 bad usage or no ROS master.
 """
 import argparse
 import math
-import sys
 import threading
 import time
 
@@ -30,7 +29,7 @@ class Check:
         return text
 
 
-class Recorder:
+class Listener:
     """Everything preflight listens to, gathered for `duration` seconds."""
 
     def __init__(self, rospy):
@@ -204,7 +203,7 @@ def main(argv=None):
     camera = a.camera or rospy.get_param("walker/camera_mode", "zed")
     tf_buffer = tf2_ros.Buffer()
     tf2_ros.TransformListener(tf_buffer)
-    rec = Recorder(rospy)
+    rec = Listener(rospy)
     rec.side = rospy.get_param("profile/side", None)
     print("preflight: listening for %.1f s (working arm: %s, camera: %s)" % (a.duration, rec.side or "unknown", camera), flush=True)
     time.sleep(a.duration + 1.2)  # + one diagnostics period, so every driver has reported at least once

@@ -1,14 +1,14 @@
-"""The simulated clock waits for the graph (trial.GraphFollower): it holds while the graph's newest handle
+"""The simulated clock waits for the graph (clock.GraphFollower): it holds while the graph's newest handle
 sample is more than its lag behind, gives up after its wait on a stream that stays behind, and follows again
 once the stream catches up. Waits are judged against generous bounds: the machine may be busy."""
 import threading
 import time
 
-from fuzzy_walker import trial
+from fuzzy_walker.sim import clock
 
 
 def test_nothing_to_follow_before_the_first_sample_or_within_the_lag():
-    g = trial.GraphFollower(lag=0.05, wait=5.0)
+    g = clock.GraphFollower(lag=0.05, wait=5.0)
     t0 = time.monotonic()
     assert not g.hold(10.0)  # no handle sample yet
     g.stamp = 9.96
@@ -17,7 +17,7 @@ def test_nothing_to_follow_before_the_first_sample_or_within_the_lag():
 
 
 def test_the_clock_waits_until_the_graph_catches_up():
-    g = trial.GraphFollower(lag=0.05, wait=5.0)
+    g = clock.GraphFollower(lag=0.05, wait=5.0)
     g.stamp = 9.0  # a second behind: the graph stalled
     threading.Timer(0.2, lambda: setattr(g, "stamp", 9.99)).start()
     t0 = time.monotonic()
@@ -28,7 +28,7 @@ def test_the_clock_waits_until_the_graph_catches_up():
 
 
 def test_a_stream_that_stays_behind_is_given_up_until_it_catches_up():
-    g = trial.GraphFollower(lag=0.05, wait=0.2)
+    g = clock.GraphFollower(lag=0.05, wait=0.2)
     g.stamp = 5.0
     t0 = time.monotonic()
     assert g.hold(10.0)
@@ -54,7 +54,7 @@ def test_the_stamp_is_read_from_a_serialised_handle_message():
     m.push_force, m.grip_torque = 12.5, -0.3
     b = io.BytesIO()
     m.serialize(b)
-    assert abs(trial.header_stamp(b.getvalue()) - 1234.567) < 1e-9
+    assert abs(clock.header_stamp(b.getvalue()) - 1234.567) < 1e-9
     # malformed: too short, or nanoseconds past a second; nothing to follow
-    assert trial.header_stamp(b.getvalue()[:11]) is None and trial.header_stamp(None) is None
-    assert trial.header_stamp(b"\0\0\0\0" + (5).to_bytes(4, "little") + (2 * 10 ** 9).to_bytes(4, "little")) is None
+    assert clock.header_stamp(b.getvalue()[:11]) is None and clock.header_stamp(None) is None
+    assert clock.header_stamp(b"\0\0\0\0" + (5).to_bytes(4, "little") + (2 * 10 ** 9).to_bytes(4, "little")) is None

@@ -15,8 +15,9 @@ import os
 import sys
 import time
 
-from fuzzy_walker import graph, trial
+from fuzzy_walker import graph
 from fuzzy_walker.runfolder import write_atomic
+from fuzzy_walker.sim.world import SimWorld
 
 
 def main(argv=None):
@@ -36,9 +37,8 @@ def main(argv=None):
         if not graph.wait_master():
             print("sim_participant: no ROS master came up (see %s)" % logs, flush=True)
             return 1
-        args = argparse.Namespace(seed=a.seed, speed=a.speed, posture_drift=0.0)
-        r = trial.Runner(args)
-        if not r.wait_ready():
+        world = SimWorld(a.seed, a.speed)
+        if not world.wait_ready():
             return 1
         import rospy
         from std_msgs.msg import String
@@ -52,13 +52,12 @@ def main(argv=None):
             if e.get("event") == "start" and e.get("task") in ("S", "SL", "SR"):
                 starts.append(e)
         rospy.Subscriber("session/event", String, event, queue_size=10)
-        ucfg = r.cfg["users"][a.user]
-        r.body, r.standing_angle = ucfg.get("anthropometrics"), ucfg["angle"]["S"][0]
+        world.meet(a.user)
         write_atomic(os.path.join(a.out, "master_uri"), os.environ["ROS_MASTER_URI"])
         print("sim_participant: user %d ready at %s" % (a.user, os.environ["ROS_MASTER_URI"]), flush=True)
         seen = set()
         while launch.alive():
-            r.stand()
+            world.stand()
             if starts:
                 e = starts.popleft()
                 key = (e.get("session"), e.get("stamp"))  # one start mark per attempt of a session
@@ -67,7 +66,7 @@ def main(argv=None):
                 seen.add(key)
                 ctrl = "CC" if e.get("controller") == "CC" else "PC"
                 t0 = time.monotonic()
-                res = r.run_trial(a.user, e["task"], int(e.get("repetition", 1)), ctrl)
+                res = world.run_trial(a.user, e["task"], int(e.get("repetition", 1)), ctrl)
                 print("sim_participant: walked %s rep %s as %s: %s in %.1f s wall" % (
                     e["task"], e.get("repetition"), ctrl, "finished" if res["completed"] else "not finished",
                     time.monotonic() - t0), flush=True)
