@@ -97,6 +97,12 @@ def test_hold_resample_holds_and_marks_gaps():
 
 TRUE = {"angle": {"L": 31.0, "S": 22.0, "R": 16.0}, "torque": {"L": 2.0, "S": 0.2, "R": -1.8}}
 PUSH, LEVER = 12.0, 0.3  # [N], [m]
+# how near the analysis of synthetic_session() comes to TRUE: its 0.5 deg and 0.3 N m of noise averaged over each
+# direction's samples, and the moving average's blur where a turn begins and ends
+ANGLE_TOLERANCE = 1.0  # [deg]
+TORQUE_TOLERANCE = 0.25  # [N m]
+STRAIGHT_TOLERANCE = 0.1  # [N m] for straight walking's torque, averaged over the most samples of any direction
+PROFILE_DIGITS = 1e-4  # a profile file rounds its values to 4 decimals
 
 
 def synthetic_session(kinds=("SL", "SR", "S", "SL", "SR"), gaps=True, seed=2, angles=None, angle_sd=None):
@@ -143,15 +149,15 @@ def test_analysis_recovers_the_session():
     kinds = [t["type"] for t in r["trials"]]
     assert kinds == ["SL", "SR", "S", "SL", "SR"]  # gaps do not split trials
     for d in "LSR":
-        assert r["table1"][d]["angle"][0] == pytest.approx(TRUE["angle"][d], abs=1.0)
-        assert r["table1"][d]["torque"][0] == pytest.approx(TRUE["torque"][d], abs=0.25)
+        assert r["table1"][d]["angle"][0] == pytest.approx(TRUE["angle"][d], abs=ANGLE_TOLERANCE)
+        assert r["table1"][d]["torque"][0] == pytest.approx(TRUE["torque"][d], abs=TORQUE_TOLERANCE)
     assert r["table1"]["t_LS"]["t"] > 10 and r["table1"]["t_LS"]["p"] < 0.05
     assert r["table1"]["t_SR"]["t"] > 10 and r["table1"]["t_SR"]["p"] < 0.05
     assert r["table2"]["SL"]["mean"] > 0.8 and r["table2"]["SR"]["mean"] > 0.8
     assert r["table2"]["SL"]["trials"] == 2
     prof = calibration.profile_from(r)
     assert prof["angle_low_center"] < prof["angle_middle_center"] < prof["angle_high_center"]
-    assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=1.0)
+    assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=ANGLE_TOLERANCE)
     gap = prof["angle_middle_center"] - prof["angle_low_center"]
     assert prof["angle_low_width"] == pytest.approx(gap / 3.0)
     assert prof["torque_negative_center"] < prof["torque_neutral_center"] < prof["torque_positive_center"]
@@ -163,8 +169,8 @@ def test_left_arm_profile_puts_the_left_turn_angle_low():
     s = synthetic_session(angles=left_arm)
     prof = calibration.profile_from(analysis.analyse(s, side="left"))
     assert prof["side"] == "left"
-    assert prof["angle_low_center"] == pytest.approx(left_arm["L"], abs=1.0)
-    assert prof["angle_high_center"] == pytest.approx(left_arm["R"], abs=1.0)
+    assert prof["angle_low_center"] == pytest.approx(left_arm["L"], abs=ANGLE_TOLERANCE)
+    assert prof["angle_high_center"] == pytest.approx(left_arm["R"], abs=ANGLE_TOLERANCE)
     assert prof["torque_negative_center"] < 0 < prof["torque_positive_center"]  # torque is not mirrored
     with pytest.raises(analysis.AnalysisError, match="do not separate"):
         calibration.profile_from(analysis.analyse(s, side="right"))
@@ -282,11 +288,12 @@ def test_grip_terms_are_the_relaxed_hand_and_the_deliberate_twist():
     # on the grip torque a deliberate left twist at Middle turns left (the paper's table: Straight)
     assert grip["rule_middle_positive"] == 3 and "rule_middle_positive" not in sensor
     # under CC the straight-walking grip torque is the counter-torque -0.3 m x 12 N, not zero
-    assert r["table1"]["S"]["grip"][0] == pytest.approx(TRUE["torque"]["S"] - LEVER * PUSH, abs=0.1)
+    assert r["table1"]["S"]["grip"][0] == pytest.approx(TRUE["torque"]["S"] - LEVER * PUSH, abs=STRAIGHT_TOLERANCE)
     assert grip["torque_neutral_center"] == 0.0
-    assert grip["torque_positive_center"] == pytest.approx(TRUE["torque"]["L"] - TRUE["torque"]["S"], abs=0.25)
-    assert grip["torque_negative_center"] == pytest.approx(TRUE["torque"]["R"] - TRUE["torque"]["S"], abs=0.25)
-    assert sensor["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=0.25)
+    for term, d in (("positive", "L"), ("negative", "R")):
+        assert grip["torque_%s_center" % term] == pytest.approx(TRUE["torque"][d] - TRUE["torque"]["S"],
+                                                                abs=TORQUE_TOLERANCE)
+    assert sensor["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=TORQUE_TOLERANCE)
     # the angle terms do not depend on the torque input
     for k in ("angle_low_center", "angle_middle_width", "angle_high_width"):
         assert grip[k] == sensor[k]
@@ -356,13 +363,13 @@ def test_calibrate_writes_a_profile_and_leaves_the_bag_alone(tmp_path):
     import yaml
     prof = yaml.safe_load(open(out))
     assert prof["side"] == "right"
-    assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=1.0)
-    assert prof["angle_low_center"] == pytest.approx(TRUE["angle"]["R"], abs=1.0)
-    assert prof["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=0.25)
+    assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=ANGLE_TOLERANCE)
+    assert prof["angle_low_center"] == pytest.approx(TRUE["angle"]["R"], abs=ANGLE_TOLERANCE)
+    assert prof["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=TORQUE_TOLERANCE)
     # the same numbers as the library gives on the same data
     lib = calibration.profile_from(analysis.analyse(analysis.read_bag(bag)[0]))
     for k, v in lib.items():
-        assert prof[k] == (pytest.approx(v, abs=1e-4) if isinstance(v, float) else v)
+        assert prof[k] == (pytest.approx(v, abs=PROFILE_DIGITS) if isinstance(v, float) else v)
     # it does not overwrite without --force
     r = calibrate(bag, "--side", "right", "--out", out)
     assert r.returncode == 2 and "exists" in r.stderr

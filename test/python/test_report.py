@@ -3,7 +3,6 @@ tables over seeds, the adaptation's summary and a participant's trial measured f
 import math
 
 import numpy as np
-import pytest
 
 from fuzzy_walker import controllers, metrics, tables
 from fuzzy_walker.figures import COLOURS
@@ -129,6 +128,16 @@ def test_adaptation_summary_reads_the_controller_states():
     assert tables.format_adaptation({}) == ""
 
 
+# A recorded trial is measured on its 50 Hz odometry samples (DT), through the 0.5 s smoothing of its yaw rate and
+# speed that labels the turns and finds the start of the motion; so the measures are good to about a sample and
+# the smoothing's reach:
+DT = 0.02  # [s] the odometry's sample interval
+POSE_TOLERANCE = 0.1  # [m] the Euler-integrated path against the course's corners and its finish line
+YAW_TOLERANCE = 1.0  # [deg] of the quarter turn, integrated at DT
+TURN_TIME = (2.5, 3.5)  # [s] labelled L: the pi s of turning, widened or cut by up to the smoothing's reach
+COMPLETION_TOLERANCE = 0.2  # [s] from the first sample above the moving speed to the finish line
+
+
 def _odom(t, x, y, yaw, v, w):
     from types import SimpleNamespace as N
     return (t, N(pose=N(pose=N(position=N(x=x, y=y), orientation=N(z=math.sin(yaw / 2), w=math.cos(yaw / 2)))),
@@ -137,11 +146,12 @@ def _odom(t, x, y, yaw, v, w):
 
 def test_a_real_trial_is_measured_from_odometry_and_the_grip_torque():
     """A participant's SL trial as the walker measures it: 1 s standing, 4 m straight at 0.5 m/s from a start
-    pose that is not the origin, a quarter turn left at 0.5 rad/s, then 4.2 m (past the finish line): the pose is taken relative to the
-    start, the turn is labelled L from the yaw rate, the course is finished, and the torque is the grip's."""
+    pose that is not the origin, a quarter turn left at 0.5 rad/s, then 4.2 m (past the finish line): the pose is
+    taken relative to the start, the turn is labelled L from the yaw rate, the course is finished, and the torque
+    is the grip's."""
     import math as m
     from types import SimpleNamespace as N
-    dt, odom, handle, cmd = 0.02, [], [], []
+    dt, odom, handle, cmd = DT, [], [], []
     x, y, yaw, t = 3.0, -2.0, m.radians(30), 0.0
     segments = [(1.0, 0.0, 0.0), (8.0, 0.5, 0.0), (m.pi, 0.0, 0.5), (8.4, 0.5, 0.0), (1.0, 0.0, 0.0)]
     for dur, v, w in segments:
@@ -151,15 +161,15 @@ def test_a_real_trial_is_measured_from_odometry_and_the_grip_torque():
             cmd.append((t, N(twist=N(angular=N(z=w)))))
             x, y, yaw, t = x + v * m.cos(yaw) * dt, y + v * m.sin(yaw) * dt, yaw + w * dt, t + dt
     d = metrics.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07")
-    assert abs(d["x"][-1] - 4.0) < 0.1 and abs(d["y"][-1] - 4.2) < 0.1  # relative to the start pose
-    assert abs(m.degrees(d["yaw"][-1]) - 90.0) < 1.0
-    assert np.abs(d["path_error"][d["steady"]]).max() < 0.1
+    assert abs(d["x"][-1] - 4.0) < POSE_TOLERANCE and abs(d["y"][-1] - 4.2) < POSE_TOLERANCE  # from the start pose
+    assert abs(m.degrees(d["yaw"][-1]) - 90.0) < YAW_TOLERANCE
+    assert np.abs(d["path_error"][d["steady"]]).max() < POSE_TOLERANCE
     turning = d["phase"] == "L"
-    assert 2.5 < turning.sum() * dt < 3.5  # about the 3.1 s of turning
+    assert TURN_TIME[0] < turning.sum() * dt < TURN_TIME[1]
     # the grip torque, not the sensor's (the 0.5 s yaw-rate smoothing labels a few samples either side as L too)
     assert set(d["wrist"][turning & d["steady"]]) == {1.5, -0.2}
     assert np.median(d["wrist"][turning & d["steady"]]) == 1.5
-    assert abs(d["completion_time"] - (8.0 + m.pi + 8.0)) < 0.2  # from the first motion to the finish line
+    assert abs(d["completion_time"] - (8.0 + m.pi + 8.0)) < COMPLETION_TOLERANCE
     e = metrics.table3_entry({("SL", 1): d}, "L")
     assert 1.3 < e["mean"] <= 1.5 and e["n"] > 100
     sensor = metrics.trial_from_recording(handle, odom, cmd, "SL", "PC", "P07", torque="sensor")
@@ -168,11 +178,10 @@ def test_a_real_trial_is_measured_from_odometry_and_the_grip_torque():
 
 def test_non_finite_samples_of_a_real_trial_are_dropped_not_spread():
     """A NaN in the odometry, the torque or the command drops that sample; the trial's figures stay finite."""
-    import math as m
     from types import SimpleNamespace as N
     odom, handle, cmd = [], [], []
     for i in range(800):  # 16 s straight at 0.5 m/s after 1 s standing
-        t = i * 0.02
+        t = i * DT
         v = 0.5 if t >= 1.0 else 0.0
         x = max(0.0, t - 1.0) * 0.5
         bad = i % 97 == 50
@@ -181,7 +190,7 @@ def test_non_finite_samples_of_a_real_trial_are_dropped_not_spread():
         cmd.append((t, N(twist=N(angular=N(z=float("nan") if bad else 0.01 * (i % 3))))))
     d = metrics.trial_from_recording(handle, odom, cmd, "S", "CC", "P07")
     assert np.isfinite(d["path_error"]).all() and np.isfinite(d["yaw_rate_sd"])
-    assert np.isfinite(d["completion_time"]) and abs(d["completion_time"] - 10.0) < 0.1
+    assert np.isfinite(d["completion_time"]) and abs(d["completion_time"] - 10.0) < COMPLETION_TOLERANCE
     assert set(d["wrist"][d["steady"]]) == {-0.3}
     assert metrics.trial_from_recording([(0.0, N(grip_torque=float("nan"), yaw_torque=0.0))], odom, cmd, "S", "CC",
                                        "P07") is None  # no usable torque at all

@@ -325,10 +325,9 @@ def test_an_interrupted_session_resumes_and_reports_the_same_trials(walker, full
         if a["experiment"] == 2 and a["status"] == "done":
             assert bag_topics(os.path.join(d, a["bag"]))[2] == {"fuzzy"}, a["bag"]
     # The figures. CC: the same law and parameters in both runs, so the cells differ by the simulation's
-    # trial-to-trial spread (measured: see doc/session.md). PC: each run steers with the calibration of its own
-    # Experiment 1, and the resumed one's has a re-walked trial, so those cells carry that calibration's
-    # difference too (L-PC 0.55 against 0.22 in one fresh-clone run); what must hold there is the fuzzy law's
-    # effect, below the conventional controller's torque in every task.
+    # trial-to-trial spread. PC: each run steers with the calibration of its own Experiment 1, and the resumed
+    # one's has a re-walked trial, so those cells carry that calibration's difference too; what must hold there
+    # is the fuzzy law's effect, below the conventional controller's torque in every task.
     for key in ("S-CC", "S-PC", "R-CC", "R-PC", "L-CC", "L-PC"):
         print("Table III |tau| %s: %.3f uninterrupted, %.3f resumed" % (key, s0["table3"][key]["abs"], s1["table3"][key]["abs"]))
     for task in ("S", "R", "L"):
@@ -338,10 +337,11 @@ def test_an_interrupted_session_resumes_and_reports_the_same_trials(walker, full
             assert s["table3"][task + "-PC"]["abs"] < s["table3"][task + "-CC"]["abs"], task
 
 
-# a trial's bag is 2.3-3.4 MB here (ft/handle at the simulated sensor's 100 Hz, odometry, states)
+# [MB] left above the floor: room for one trial's bag (a few MB: ft/handle at the simulated sensor's 100 Hz, the
+# odometry, the states), not for three
 DISK_MARGIN_MB = 4
-# [N m] of mean |wrist torque| in a CC cell between two runs of the same short session: measured here at most
-# 0.07 and 0.12 (six cells, two pairs of runs), 0.04 in the CC cells of a third; the margin is for a busy machine
+# [N m] of mean |wrist torque| between the CC cells of two runs of the same short session: the simulation's
+# trial-to-trial spread, with room for a busy machine
 TABLE3_SPREAD = 0.25
 
 

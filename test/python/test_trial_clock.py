@@ -1,4 +1,4 @@
-"""The simulated clock waits for the graph (clock.GraphFollower): it holds while the graph's newest handle
+"""The simulated clock waits for the graph (sim.clock.GraphFollower): it holds while the graph's newest handle
 sample is more than its lag behind, gives up after its wait on a stream that stays behind, and follows again
 once the stream catches up. Waits are judged against generous bounds: the machine may be busy."""
 import threading
@@ -6,38 +6,44 @@ import time
 
 from fuzzy_walker.sim import clock
 
+LAG, WAIT = 0.05, 5.0  # [s] the follower's lag (as the trials') and a wait far longer than any stall here
+STALL = 0.2  # [s, wall] how long the simulated graph stalls before its stream catches up
+TIMER_EARLY = 0.01  # [s] how much earlier than asked a threading.Timer may seem to fire, at the clock's resolution
+NO_WAIT = 1.0  # [s, wall] a hold that does not wait returns well within this even on a loaded machine
+LOADED = 4.0  # [s, wall] the longest a STALL may take to end on a loaded machine
+
 
 def test_nothing_to_follow_before_the_first_sample_or_within_the_lag():
-    g = clock.GraphFollower(lag=0.05, wait=5.0)
+    g = clock.GraphFollower(lag=LAG, wait=WAIT)
     t0 = time.monotonic()
     assert not g.hold(10.0)  # no handle sample yet
     g.stamp = 9.96
     assert not g.hold(10.0)  # 40 ms behind: within the lag
-    assert time.monotonic() - t0 < 1.0 and g.ticks == 0
+    assert time.monotonic() - t0 < NO_WAIT and g.ticks == 0
 
 
 def test_the_clock_waits_until_the_graph_catches_up():
-    g = clock.GraphFollower(lag=0.05, wait=5.0)
+    g = clock.GraphFollower(lag=LAG, wait=WAIT)
     g.stamp = 9.0  # a second behind: the graph stalled
-    threading.Timer(0.2, lambda: setattr(g, "stamp", 9.99)).start()
+    threading.Timer(STALL, lambda: setattr(g, "stamp", 9.99)).start()
     t0 = time.monotonic()
     assert g.hold(10.0)
     waited = time.monotonic() - t0
-    assert 0.19 <= waited < 4.0, waited
-    assert (g.ticks, g.lost, g.behind) == (1, 0, False) and g.wall >= 0.19
+    assert STALL - TIMER_EARLY <= waited < LOADED, waited
+    assert (g.ticks, g.lost, g.behind) == (1, 0, False) and g.wall >= STALL - TIMER_EARLY
 
 
 def test_a_stream_that_stays_behind_is_given_up_until_it_catches_up():
-    g = clock.GraphFollower(lag=0.05, wait=0.2)
+    g = clock.GraphFollower(lag=LAG, wait=STALL)
     g.stamp = 5.0
     t0 = time.monotonic()
     assert g.hold(10.0)
-    assert time.monotonic() - t0 >= 0.2
+    assert time.monotonic() - t0 >= STALL
     assert g.behind and g.lost == 1
     # given up: the clock runs on without waiting while the stream is still behind
     t0 = time.monotonic()
     assert not g.hold(10.5) and not g.hold(11.0)
-    assert time.monotonic() - t0 < 0.15 and g.lost == 1
+    assert time.monotonic() - t0 < STALL and g.lost == 1  # waiting once would take a whole STALL
     # caught up: followed again, and a new stall is waited for
     g.stamp = 10.99
     assert not g.hold(11.0) and not g.behind

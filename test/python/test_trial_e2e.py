@@ -13,6 +13,16 @@ import yaml
 
 TOPICS = ["/intent/abduction", "/ft/handle", "/base/odom", "/cmd/safe", "/controller/state", "/safety/state",
           "/sim/user", "/sim/base_pose"]
+# two F/T samples per 50 Hz command, fewer while the supervisor steps on its timer between trials and when the
+# loaded machine drops a wrench; more than two would mean samples the virtual user never put on the handle
+HANDLE_PER_COMMAND = (1.3, 2.3)
+TRAVELLED = 15.0  # [m] of the 21 m the three courses are long (5 + 8 + 8): cut corners and early stops allowed
+# [deg] how near the thresholds come back to user 5's Table I: Middle from plenty of straight walking, the turn
+# postures from a few seconds of turning each
+MIDDLE_TOLERANCE, TURN_TOLERANCE = 1.5, 4.0
+GRIP_ERROR_P95 = 0.05  # [N m] grip against wrist torque: the simulated sensor's count resolution, no more
+LEVER_ARM = 1.0  # [N m] below the push's lever arm (0.3 m x a 7 N push) that the sensor's own torque carries
+LEANING, HANDS_OFF = 15.0, 5.0  # [N] the vertical load while walking, and what is left of it between trials
 
 
 def test_every_run_gets_its_own_folder(tmp_path):
@@ -63,15 +73,19 @@ def drift_tracker(states, start, drift_dps, time_constant):
     return offset
 
 
+MIN_LEARNING = 0.05  # share of control periods learnt in: below it the session gives the adaptation nothing to judge
+NO_DRIFT_SPREAD = 0.2  # [deg] the same session without a drift ends below this: a drift must end above it
+OVERSHOOT = 0.5  # [deg] beyond the drift accumulated: the learning follows the noisy measured abduction
+TRACKING = (0.25, 0.25)  # [deg] + share of the tracker's offset: the law seen through noisy skeletons
+
+
 def test_adaptation_follows_a_drifting_posture(tmp_path):
     """The virtual user's posture drifts 1 deg/min upwards after calibration (the option, off by default); the
     online adaptation moves the abduction terms up after it, within the drift the session accumulated.
 
-    The offset it reaches depends on how long, and when, the session walked straight: its learning time was 47-51 %
-    of a session in two development runs, 10-13 % in two where user 5's straight walking under PC swung at about
-    +-40 deg/s (the S yaw-rate miss in the README). So it is held against drift_tracker on the same session, not
-    only against a fixed figure. Without a drift the same session ends within 0.07 deg of zero (largest 0.18 deg;
-    three development runs)."""
+    The offset it reaches depends on how long, and when, the session walked straight, which varies from run to
+    run with the walking (user 5's straight walking under PC can swing enough to stop the learning for long
+    stretches). So it is held against drift_tracker on the same session, not only against fixed bounds."""
     import rosbag
     from fuzzy_walker.cfg import FuzzyControllerConfig
     drift = 1.0  # [deg/min]
@@ -90,9 +104,9 @@ def test_adaptation_follows_a_drifting_posture(tmp_path):
     print(figures)
     # Each assertion names the figures, so that a failure in a loaded CI run says which part of the session went
     # wrong (too little learning time, or learning that did not follow the drift).
-    assert a["learning"] > 0.05, figures
-    assert 0.2 < a["final_offset"] <= drift * span / 60.0 + 0.5, figures  # up, beyond the no-drift spread
-    assert abs(a["final_offset"] - expected) <= 0.25 + 0.25 * expected, figures
+    assert a["learning"] > MIN_LEARNING, figures
+    assert NO_DRIFT_SPREAD < a["final_offset"] <= drift * span / 60.0 + OVERSHOOT, figures
+    assert abs(a["final_offset"] - expected) <= TRACKING[0] + TRACKING[1] * expected, figures
     assert "**Adaptation.**" in open(os.path.join(d, "report.md")).read()
 
 
@@ -116,9 +130,9 @@ def test_trial_thresholds_follow_the_virtual_users_table_one(run):
     assert prof["angle_low_center"] < prof["angle_middle_center"] < prof["angle_high_center"]
     assert prof["torque_negative_center"] < prof["torque_neutral_center"] < prof["torque_positive_center"]
     # the paper's user 5 (Table I: 39.06 L, 27.17 S, 20.34 R) comes back out of the simulated recording
-    assert prof["angle_middle_center"] == pytest.approx(27.17, abs=1.5)
-    assert prof["angle_high_center"] == pytest.approx(39.06, abs=4.0)
-    assert prof["angle_low_center"] == pytest.approx(20.34, abs=4.0)
+    assert prof["angle_middle_center"] == pytest.approx(27.17, abs=MIDDLE_TOLERANCE)
+    assert prof["angle_high_center"] == pytest.approx(39.06, abs=TURN_TOLERANCE)
+    assert prof["angle_low_center"] == pytest.approx(20.34, abs=TURN_TOLERANCE)
     # the improved calibration: the same centres, the grip torque's terms around the relaxed hand
     imp = yaml.safe_load(open(os.path.join(d, "thresholds", "user5_PC-improved.yaml")))
     assert imp["torque_source"] == "grip" and imp["torque_neutral_center"] == 0.0
@@ -136,10 +150,9 @@ def test_trial_bags_hold_the_real_interfaces(run):
             for t in TOPICS:
                 assert info[t].message_count > 0, (name, t)
             # the F/T stream reached the controllers through the RDT driver, one record per wrench of the
-            # virtual user (100 Hz of simulated time): two handle samples per 50 Hz command (fewer while the
-            # supervisor steps on its timer between trials and while the loaded machine drops a wrench)
+            # virtual user (100 Hz of simulated time)
             ratio = info["/ft/handle"].message_count / info["/cmd/safe"].message_count
-            assert 1.3 < ratio < 2.3, ratio
+            assert HANDLE_PER_COMMAND[0] < ratio < HANDLE_PER_COMMAND[1], ratio
             laws = {m.controller for _, m, _ in bag.read_messages(["/controller/state"])}
             assert law in laws
             cmds = [m.twist for _, m, _ in bag.read_messages(["/cmd/safe"])]
@@ -147,7 +160,7 @@ def test_trial_bags_hold_the_real_interfaces(run):
             assert max(c.linear.x for c in cmds) > 0.1
             poses = [m for _, m, _ in bag.read_messages(["/sim/base_pose"])]
             travelled = sum(math.hypot(b.x - a.x, b.y - a.y) for a, b in zip(poses, poses[1:]))
-            assert travelled > 15.0  # three courses, 5 + 8 + 8 m, driven over CAN
+            assert travelled > TRAVELLED  # three courses, driven over CAN
 
 
 def test_trial_fuzzy_controller_lowers_wrist_torque_for_user_five(run):
@@ -200,10 +213,10 @@ def test_grip_torque_from_the_simulated_sensor_is_the_users_wrist_torque(run):
     print("grip vs wrist: |error| of 0.5 s means %s (50/95/99 %%), stamp lags %.3f-%.3f s" % (
         np.round(np.percentile(err, [50, 95, 99]), 4), lags.min(), lags.max()))
     assert len(lags) >= 10
-    assert np.percentile(err, 95) < 0.05, np.percentile(err, [50, 95, 99])
-    # the sensor's own torque, against the wrist, is off by the push's lever arm (0.3 m x a 7 N push)
+    assert np.percentile(err, 95) < GRIP_ERROR_P95, np.percentile(err, [50, 95, 99])
+    # the sensor's own torque, against the wrist, is off by the push's lever arm
     sensor_err, _ = grip_against_wrist([(t, yaw, yaw) for t, _, yaw in handle], truth)
-    assert np.median(sensor_err) > 1.0
+    assert np.median(sensor_err) > LEVER_ARM
 
 
 def test_no_false_stop_while_the_user_walks(run):
@@ -216,7 +229,7 @@ def test_no_false_stop_while_the_user_walks(run):
     import rosbag
     with rosbag.Bag(os.path.join(d, "bags", "exp1_user5.bag")) as bag:
         loads = [m.vertical_load for _, m, _ in bag.read_messages(["/ft/handle"])]
-    assert max(loads) > 15.0 and min(loads) < 5.0  # leaning while walking, nothing while standing between trials
+    assert max(loads) > LEANING and min(loads) < HANDS_OFF
 
 
 def test_a_signal_stops_the_run_and_its_graph(tmp_path):
