@@ -49,6 +49,7 @@
 
   <!-- the Python package: tools (preflight, calibrate), the simulated trials, their analysis and report -->
   <exec_depend>rospy</exec_depend>
+  <exec_depend>rosgraph</exec_depend>   <!-- the tools ask the master which nodes are up and who subscribes -->
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rosbash</exec_depend>
@@ -58,7 +59,6 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-opencv</exec_depend>   <!-- pose_detector: cv_bridge's Python side and MediaPipe need cv2 -->
-  <exec_depend>rosgraph</exec_depend>
   <!-- MediaPipe is in no distribution or ROS package, so it has no rosdep key (rosdep's pip keys do not carry it
        either): scripts/setup.sh installs it from PyPI into the project's venv, which pose_detector runs with -->
 

@@ -93,14 +93,6 @@ LAUNCH = """<launch>
 </launch>"""
 
 
-def free_port(kind=socket.SOCK_STREAM):
-    s = socket.socket(socket.AF_INET, kind)
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
-
-
 def descendants(pid):
     """PIDs of every process below pid (from /proc), without pid itself."""
     children = {}
@@ -217,6 +209,7 @@ PROBE_SECONDS = 30.0  # 1,500 commands: a p99 from the 15th-worst, not the 8th (
 
 def run_config(standalone, in_driver, handle_rate, phase_lock, realtime_priority=0, coalesce=True,
                control_thread="fw_control", seconds=60.0, log=None):
+    from fuzzy_walker.graph import free_port
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI="http://127.0.0.1:%d" % port)
     os.environ["ROS_MASTER_URI"] = env["ROS_MASTER_URI"]
@@ -263,8 +256,8 @@ def below_the_stack():
 def measure(proc, seconds, floor):
     import rosgraph
     import rospy
-    from fuzzy_walker.msg import CommandTiming, Keypoint3D, SampleReceipts, Skeleton
-    from fuzzy_walker.sim.skeleton import body18
+    from fuzzy_walker.msg import CommandTiming, SampleReceipts, Skeleton
+    from fuzzy_walker.sim.skeleton import body18, skeleton_message
 
     t0 = time.monotonic()
     while not rosgraph.is_master_online():
@@ -278,16 +271,7 @@ def measure(proc, seconds, floor):
     joints = body18(27.0)
 
     def skeleton(_):
-        m = Skeleton()
-        m.header.stamp = rospy.Time.now()
-        m.header.frame_id = "base_link"
-        m.track_id = 1
-        for j in range(18):
-            k = Keypoint3D()
-            k.position.x, k.position.y, k.position.z = (float(v) for v in joints[j])
-            k.confidence, k.valid = 0.9, True
-            m.keypoints[j] = k
-        skel_pub.publish(m)
+        skel_pub.publish(skeleton_message(joints, rospy.Time.now(), "base_link"))
 
     timer = rospy.Timer(rospy.Duration(1.0 / 30.0), skeleton)
     below_the_stack()

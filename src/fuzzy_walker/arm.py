@@ -25,8 +25,10 @@ def call(name, timeout):
         return False, "%s: %s" % (name, e)
 
 
-def arm(tare=False, enable_base=False, wait=0.0, say=print):
-    """Tare (optionally), re-enable the base (optionally) and arm; retried for `wait` seconds. (armed, message)."""
+def arm(tare=False, enable_base=False, wait=0.0, say=print, pause=None):
+    """Tare (optionally), re-enable the base (optionally) and arm; retried for `wait` seconds [wall], with
+    `pause()` between the attempts (default: half a second; the simulated trials run their clock instead, so the
+    graph sees the tare). (armed, message)."""
     deadline = time.monotonic() + max(0.0, wait)
     while True:
         ok, msg = True, ""
@@ -41,7 +43,13 @@ def arm(tare=False, enable_base=False, wait=0.0, say=print):
         if ok or time.monotonic() >= deadline:
             return ok, msg
         say("arm: %s; retrying" % msg)
-        time.sleep(0.5)
+        (pause or (lambda: time.sleep(0.5)))()
+
+
+def disarm():
+    """safety/disarm: the walker stops under the supervisor's deceleration and stays still until armed again.
+    (done, message)."""
+    return call("safety/disarm", 5.0)
 
 
 def main(argv=None):
@@ -61,7 +69,7 @@ def main(argv=None):
     import rospy
     rospy.init_node("arm", anonymous=True, disable_signals=True)
     if a.disarm:
-        ok, msg = call("safety/disarm", 5.0)
+        ok, msg = disarm()
         print("arm: %s" % msg)
         return 0 if ok else 2
     ok, msg = arm(a.tare, a.enable_base, a.wait)

@@ -11,7 +11,6 @@ Preflight never arms the walker. Exit status: 0 all PASS, 1 any FAIL, 2 bad usag
 """
 import argparse
 import math
-import sys
 import threading
 import time
 
@@ -35,7 +34,7 @@ class Check:
         return text
 
 
-class Recorder:
+class Listener:
     """Everything preflight listens to, gathered for `duration` seconds."""
 
     def __init__(self, rospy):
@@ -201,7 +200,12 @@ def check_arming(rospy):
     for line in r.message.splitlines():
         verdict, _, rest = line.partition(" ")
         name, _, detail = rest.partition(": ")
-        out.append(Check("arm: " + name, verdict == "PASS", detail, "holds", detail))
+        ok = verdict == "PASS"
+        if name == "tared" and not ok:  # not a blocker: arming tares first (arm --tare, session's s)
+            out.append(Check("arm: " + name, WARN, detail, "holds", "arming takes it first, with nobody touching the "
+                             "handle (rosrun fuzzy_walker arm --tare; session's s)"))
+        else:
+            out.append(Check("arm: " + name, ok, detail, "holds", detail))
     return out
 
 
@@ -243,7 +247,7 @@ def main(argv=None):
     camera = a.camera or rospy.get_param("walker/camera_mode", "zed")
     tf_buffer = tf2_ros.Buffer()
     tf2_ros.TransformListener(tf_buffer)
-    rec = Recorder(rospy)
+    rec = Listener(rospy)
     rec.side = rospy.get_param("profile/side", None)
     print("preflight: listening for %.1f s (working arm: %s, camera: %s)" % (a.duration, rec.side or "unknown", camera), flush=True)
     time.sleep(a.duration + 1.2)  # + one diagnostics period, so every driver has reported at least once

@@ -66,20 +66,25 @@ class Hil(unittest.TestCase):
         self.assertIsNotNone(base.wait_for(lambda m: m.data, 40.0), "the base never became healthy")
         self.assertIsNotNone(ft.wait_for(lambda m: m.data, 20.0), "the F/T driver never became healthy")
 
-        # one diagnostics tree for rqt_robot_monitor, each group holding its device or stage, all OK now
+        # one diagnostics tree for rqt_robot_monitor, each group holding its device or stage: all OK, but for
+        # /Safety, which warns while the walker is ready and disarmed, and is OK once armed
         agg = Collector("/diagnostics_agg", DiagnosticArray)
         groups = ("/Sensors", "/Camera", "/Base", "/Control", "/Safety")
 
-        def tree(m):
-            names = {s.name: s.level for s in m.status}
-            return all(names.get(g) == 0 and any(n.startswith(g + "/") for n in names) for g in groups)
+        def tree(safety_level):
+            def complete(m):
+                names = {s.name: s.level for s in m.status}
+                want = lambda g: safety_level if g == "/Safety" else 0  # noqa: E731
+                return all(names.get(g) == want(g) and any(n.startswith(g + "/") for n in names) for g in groups)
+            return complete
         last = lambda: [(s.name, s.level, s.message) for s in (agg.since(0)[-1:] or [DiagnosticArray()])[0].status]  # noqa: E731
-        self.assertIsNotNone(agg.wait_for(tree, 20.0), "no complete, all-OK diagnostics tree: %s" % last())
+        self.assertIsNotNone(agg.wait_for(tree(1), 20.0), "no complete diagnostics tree, disarmed: %s" % last())
 
-        # standing, no hand on the handle, tared: the walker is ready, and preflight lists every arming condition
+        # standing, no hand on the handle: ready, and preflight lists every arming condition; the missing host
+        # tare is a warning (the arming takes it: arm --tare, the session's s), then passes once taken
         rc, out = preflight()
-        self.assertEqual(rc, 1, "preflight passed before the host tare:\n" + out)
-        self.assertIn("FAIL  arm: tared", out)
+        self.assertEqual(rc, 0, "preflight failed before the host tare:\n" + out)
+        self.assertIn("WARN  arm: tared", out)
         self.assertTrue(call("ft/tare", 5.0)[0])
         rc, out = preflight()
         self.assertEqual(rc, 0, "preflight failed on the complete graph:\n" + out)
@@ -88,6 +93,9 @@ class Hil(unittest.TestCase):
                      "arm: tared", "arm: handle_released", "arm: base_link", "arm: working_side"):
             self.assertIn("PASS  " + item, out)
         arm_walker(self, tare=False)
+        t_armed = rospy.get_time()
+        self.assertIsNotNone(agg.wait_for(lambda m: m.header.stamp.to_sec() > t_armed and tree(0)(m), 20.0),
+                             "no complete, all-OK diagnostics tree once armed: %s" % last())
 
         # a 16 N push with the right shoulder raised (the High centre) and the left-turn torque: Sharp Left
         abduction.publish(Float64(data=profile["angle_high_center"]))

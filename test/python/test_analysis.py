@@ -1,4 +1,4 @@
-"""The Experiment-1 analysis: statistics against scipy, the pipeline on a synthetic session with known answers,
+"""The Experiment-1 analysis: the statistics' contracts, the pipeline on a synthetic session with known answers,
 and the `calibrate` tool on rosbags (refusals, read-only input)."""
 import hashlib
 import math
@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from fuzzy_walker import analysis
+from fuzzy_walker import analysis, calibration
 
 RNG = np.random.default_rng(11)
 
 
-# ------------------------------------------------------------------ statistics vs scipy / numpy
+# ------------------------------------------------------------------ statistics
 
 @pytest.mark.parametrize("n,window", [(200, 60), (60, 60), (500, 1), (1000, 7)])
 def test_moving_average_matches_convolution(n, window):
@@ -45,11 +45,12 @@ def test_centred_average_skips_gaps_and_refuses_mostly_empty_windows():
             assert np.isnan(out[i])
 
 
-@pytest.mark.parametrize("rho", [0.0, 0.5, 0.9, -0.7])
-def test_pearson_matches_scipy(rho):
-    x = RNG.normal(size=500)
-    y = rho * x + math.sqrt(1 - rho * rho) * RNG.normal(size=500)
-    assert analysis.pearson(x, y) == pytest.approx(stats.pearsonr(x, y)[0], abs=1e-12)
+def test_pearson_is_the_correlation_of_the_two_series():
+    x = np.arange(10.0)
+    assert analysis.pearson(x, 3.0 * x - 2.0) == pytest.approx(1.0)
+    assert analysis.pearson(x, -0.5 * x) == pytest.approx(-1.0)
+    # dx = (-1, 0, 1), dy = (-4/3, -1/3, 5/3): r = 3 / sqrt(2 * 42/9)
+    assert analysis.pearson([1, 2, 3], [1, 2, 4]) == pytest.approx(3.0 / math.sqrt(2.0 * 42.0 / 9.0))
 
 
 def test_pearson_rejects_bad_input():
@@ -58,15 +59,20 @@ def test_pearson_rejects_bad_input():
     assert math.isnan(analysis.pearson([1, 1, 1], [1, 2, 3]))
 
 
-@pytest.mark.parametrize("shift,n", [(0.0, 50), (0.3, 20), (-1.0, 300), (2.0, 3)])
-def test_paired_t_matches_scipy(shift, n):
-    a = RNG.normal(size=n)
-    b = a + shift + RNG.normal(scale=0.8, size=n)
-    t, p, df = analysis.paired_t(a, b)
-    ref = stats.ttest_rel(a, b)
-    assert t == pytest.approx(ref.statistic, rel=1e-10)
-    assert p == pytest.approx(ref.pvalue, rel=1e-8)
-    assert df == n - 1
+def test_paired_t_tests_the_differences_a_minus_b():
+    # d = a - b = (-1, 0, -1, 1, -1): mean -0.4, sd sqrt(0.8), so t = -0.4 / (sqrt(0.8) / sqrt(5)) = -1, df 4,
+    # and the two-sided p is twice the t distribution's tail beyond 1 with 4 degrees of freedom
+    t, p, df = analysis.paired_t([1, 2, 3, 4, 5], [2, 2, 4, 3, 6])
+    assert t == pytest.approx(-1.0) and df == 4
+    assert p == pytest.approx(2.0 * stats.t.sf(1.0, 4))
+    t_swapped, p_swapped, _ = analysis.paired_t([2, 2, 4, 3, 6], [1, 2, 3, 4, 5])
+    assert t_swapped == pytest.approx(1.0) and p_swapped == pytest.approx(p)
+    with pytest.raises(ValueError):
+        analysis.paired_t([1.0], [2.0])
+    # differences without spread: certain when not zero, undefined when zero
+    assert analysis.paired_t([2, 3, 4], [1, 2, 3]) == (float("inf"), 0.0, 2)
+    t0, p0, _ = analysis.paired_t([1, 2, 3], [1, 2, 3])
+    assert math.isnan(t0) and math.isnan(p0)
 
 
 def test_mean_sd_is_sample_sd():
@@ -91,6 +97,12 @@ def test_hold_resample_holds_and_marks_gaps():
 
 TRUE = {"angle": {"L": 31.0, "S": 22.0, "R": 16.0}, "torque": {"L": 2.0, "S": 0.2, "R": -1.8}}
 PUSH, LEVER = 12.0, 0.3  # [N], [m]
+# how near the analysis of synthetic_session() comes to TRUE: its 0.5 deg and 0.3 N m of noise averaged over each
+# direction's samples, and the moving average's blur where a turn begins and ends
+ANGLE_TOLERANCE = 1.0  # [deg]
+TORQUE_TOLERANCE = 0.25  # [N m]
+STRAIGHT_TOLERANCE = 0.1  # [N m] for straight walking's torque, averaged over the most samples of any direction
+PROFILE_DIGITS = 1e-4  # a profile file rounds its values to 4 decimals
 
 
 def synthetic_session(kinds=("SL", "SR", "S", "SL", "SR"), gaps=True, seed=2, angles=None, angle_sd=None):
@@ -137,15 +149,15 @@ def test_analysis_recovers_the_session():
     kinds = [t["type"] for t in r["trials"]]
     assert kinds == ["SL", "SR", "S", "SL", "SR"]  # gaps do not split trials
     for d in "LSR":
-        assert r["table1"][d]["angle"][0] == pytest.approx(TRUE["angle"][d], abs=1.0)
-        assert r["table1"][d]["torque"][0] == pytest.approx(TRUE["torque"][d], abs=0.25)
+        assert r["table1"][d]["angle"][0] == pytest.approx(TRUE["angle"][d], abs=ANGLE_TOLERANCE)
+        assert r["table1"][d]["torque"][0] == pytest.approx(TRUE["torque"][d], abs=TORQUE_TOLERANCE)
     assert r["table1"]["t_LS"]["t"] > 10 and r["table1"]["t_LS"]["p"] < 0.05
     assert r["table1"]["t_SR"]["t"] > 10 and r["table1"]["t_SR"]["p"] < 0.05
     assert r["table2"]["SL"]["mean"] > 0.8 and r["table2"]["SR"]["mean"] > 0.8
     assert r["table2"]["SL"]["trials"] == 2
-    prof = analysis.profile_from(r)
+    prof = calibration.profile_from(r)
     assert prof["angle_low_center"] < prof["angle_middle_center"] < prof["angle_high_center"]
-    assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=1.0)
+    assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=ANGLE_TOLERANCE)
     gap = prof["angle_middle_center"] - prof["angle_low_center"]
     assert prof["angle_low_width"] == pytest.approx(gap / 3.0)
     assert prof["torque_negative_center"] < prof["torque_neutral_center"] < prof["torque_positive_center"]
@@ -155,13 +167,13 @@ def test_left_arm_profile_puts_the_left_turn_angle_low():
     # a left arm abducts when turning right (towards the impaired side)
     left_arm = {"L": 16.0, "S": 22.0, "R": 31.0}
     s = synthetic_session(angles=left_arm)
-    prof = analysis.profile_from(analysis.analyse(s, side="left"))
+    prof = calibration.profile_from(analysis.analyse(s, side="left"))
     assert prof["side"] == "left"
-    assert prof["angle_low_center"] == pytest.approx(left_arm["L"], abs=1.0)
-    assert prof["angle_high_center"] == pytest.approx(left_arm["R"], abs=1.0)
+    assert prof["angle_low_center"] == pytest.approx(left_arm["L"], abs=ANGLE_TOLERANCE)
+    assert prof["angle_high_center"] == pytest.approx(left_arm["R"], abs=ANGLE_TOLERANCE)
     assert prof["torque_negative_center"] < 0 < prof["torque_positive_center"]  # torque is not mirrored
     with pytest.raises(analysis.AnalysisError, match="do not separate"):
-        analysis.profile_from(analysis.analyse(s, side="right"))
+        calibration.profile_from(analysis.analyse(s, side="right"))
     with pytest.raises(analysis.AnalysisError, match="side"):
         analysis.analyse(s, side="both")
 
@@ -173,7 +185,7 @@ def test_analysis_refuses_sessions_it_cannot_calibrate():
         analysis.analyse(s)
     r = analysis.analyse(synthetic_session(kinds=("SL", "S")))
     with pytest.raises(analysis.AnalysisError, match="no samples"):
-        analysis.profile_from(r)  # no right turn in the session
+        calibration.profile_from(r)  # no right turn in the session
     s = synthetic_session()
     s["speed"] = (s["speed"][0], np.zeros_like(s["speed"][1]))
     with pytest.raises(analysis.AnalysisError, match="no trial"):
@@ -183,12 +195,12 @@ def test_analysis_refuses_sessions_it_cannot_calibrate():
     for k, v in (("L", 20.02), ("S", 20.0), ("R", 19.99)):
         r["table1"][k]["angle"] = (v, 1.0)
     with pytest.raises(analysis.AnalysisError, match="too close together"):
-        analysis.profile_from(r)
+        calibration.profile_from(r)
     # a pair that does not separate is named, with how far it is off
     for k, v in (("L", 20.2), ("S", 20.6), ("R", 18.0)):
         r["table1"][k]["angle"] = (v, 1.0)
     with pytest.raises(analysis.AnalysisError, match=r"L 20.20 is not above S 20.60 deg \(short by 0.40 deg\)"):
-        analysis.profile_from(r, width_rule="spread")
+        calibration.profile_from(r, width_rule="spread")
 
 
 # ------------------------------------------------------------------ the spread rule and the grip terms
@@ -196,7 +208,7 @@ def test_analysis_refuses_sessions_it_cannot_calibrate():
 @pytest.mark.parametrize("m1,s1,m2,s2", [(0.0, 1.0, 4.0, 1.0), (20.0, 1.5, 27.0, 4.0), (20.0, 4.0, 27.0, 1.2),
                                          (-2.0, 0.4, 0.0, 0.9)])
 def test_crossover_is_where_the_two_distributions_are_equally_likely(m1, s1, m2, s2):
-    x = analysis.crossover(m1, s1, m2, s2)
+    x = calibration.crossover(m1, s1, m2, s2)
     assert m1 < x < m2
     assert stats.norm.pdf(x, m1, s1) == pytest.approx(stats.norm.pdf(x, m2, s2), rel=1e-9)
     if s1 == s2:
@@ -206,7 +218,7 @@ def test_crossover_is_where_the_two_distributions_are_equally_likely(m1, s1, m2,
 def test_crossover_falls_back_to_equal_distance_in_sds_when_one_distribution_dominates():
     # the wide one is more likely everywhere between the means: no equal-likelihood point there
     assert all(stats.norm.pdf(x, 0.5, 5.0) > stats.norm.pdf(x, 0.0, 10.0) for x in np.linspace(0.0, 0.5, 11))
-    x = analysis.crossover(0.0, 10.0, 0.5, 5.0)
+    x = calibration.crossover(0.0, 10.0, 0.5, 5.0)
     assert x == pytest.approx((0.0 * 5.0 + 0.5 * 10.0) / 15.0)
 
 
@@ -216,13 +228,13 @@ def gauss(x, c, w):
 
 def test_spread_rule_terms_cross_at_the_equal_likelihood_points():
     r = analysis.analyse(synthetic_session(angle_sd={"S": 2.5}))
-    prof = analysis.profile_from(r, width_rule="spread")
+    prof = calibration.profile_from(r, width_rule="spread")
     t1 = r["table1"]
     middle = []
     sd_s = t1["S"]["angle_raw"][1]
     for lo, hi, a, b in (("low", "middle", "R", "S"), ("middle", "high", "S", "L")):
         # the spreads are the unsmoothed angle's; no crossover nearer Middle than 1.64 of its sd
-        x = analysis.crossover(t1[a]["angle"][0], t1[a]["angle_raw"][1], t1[b]["angle"][0], t1[b]["angle_raw"][1])
+        x = calibration.crossover(t1[a]["angle"][0], t1[a]["angle_raw"][1], t1[b]["angle"][0], t1[b]["angle_raw"][1])
         mid = t1["S"]["angle"][0]
         x = min(x, mid - 1.64 * sd_s) if a == "R" else max(x, mid + 1.64 * sd_s)
         mu = [gauss(x, prof["angle_%s_center" % n], prof["angle_%s_width" % n]) for n in (lo, hi)]
@@ -241,10 +253,10 @@ def test_spread_rule_terms_cross_at_the_equal_likelihood_points():
 def test_spread_rule_keeps_a_wide_straight_posture_in_middle():
     # straight walking spreads 2.5 deg: the paper's rule (a third of the gap) lets it reach into High and Low
     r = analysis.analyse(synthetic_session(angle_sd={"S": 2.5}))
-    paper = analysis.profile_from(r)
-    spread = analysis.profile_from(r, width_rule="spread")
-    lo_p, hi_p = analysis.straight_misfires(r, paper)
-    lo_s, hi_s = analysis.straight_misfires(r, spread)
+    paper = calibration.profile_from(r)
+    spread = calibration.profile_from(r, width_rule="spread")
+    lo_p, hi_p = calibration.straight_misfires(r, paper)
+    lo_s, hi_s = calibration.straight_misfires(r, spread)
     assert hi_p > 0.02 and lo_p > 0.02
     assert hi_s < hi_p / 2 and lo_s < lo_p / 2
     assert spread["angle_middle_width"] > paper["angle_middle_width"]
@@ -258,29 +270,30 @@ def test_spread_rule_calibrates_a_turn_posture_that_does_not_separate_from_strai
     # right turns with the straight posture (0.05 deg apart): the paper's rule gives Low and Middle a width of
     # 0.017 deg each; the spread rule keeps straight walking in Middle and moves Low out beyond its spread
     r = analysis.analyse(synthetic_session(angles={"L": 31.0, "S": 22.0, "R": 21.95}, angle_sd={"S": 1.5}))
-    paper = analysis.profile_from(r)
-    spread = analysis.profile_from(r, width_rule="spread")
+    paper = calibration.profile_from(r)
+    spread = calibration.profile_from(r, width_rule="spread")
     assert paper["angle_middle_width"] < 0.1
     sd_s = r["table1"]["S"]["angle_raw"][1]
     assert spread["angle_low_center"] <= spread["angle_middle_center"] - 2 * 1.64 * sd_s + 1e-3
-    lo, hi = analysis.straight_misfires(r, spread)
+    lo, hi = calibration.straight_misfires(r, spread)
     assert lo < 0.08 and hi < 0.08, (lo, hi)
-    assert analysis.straight_misfires(r, paper)[0] > 0.3
+    assert calibration.straight_misfires(r, paper)[0] > 0.3
 
 
 def test_grip_terms_are_the_relaxed_hand_and_the_deliberate_twist():
     r = analysis.analyse(synthetic_session())
-    sensor = analysis.profile_from(r)
-    grip = analysis.profile_from(r, torque_source="grip")
+    sensor = calibration.profile_from(r)
+    grip = calibration.profile_from(r, torque_source="grip")
     assert sensor["torque_source"] == "sensor" and grip["torque_source"] == "grip"
     # on the grip torque a deliberate left twist at Middle turns left (the paper's table: Straight)
     assert grip["rule_middle_positive"] == 3 and "rule_middle_positive" not in sensor
     # under CC the straight-walking grip torque is the counter-torque -0.3 m x 12 N, not zero
-    assert r["table1"]["S"]["grip"][0] == pytest.approx(TRUE["torque"]["S"] - LEVER * PUSH, abs=0.1)
+    assert r["table1"]["S"]["grip"][0] == pytest.approx(TRUE["torque"]["S"] - LEVER * PUSH, abs=STRAIGHT_TOLERANCE)
     assert grip["torque_neutral_center"] == 0.0
-    assert grip["torque_positive_center"] == pytest.approx(TRUE["torque"]["L"] - TRUE["torque"]["S"], abs=0.25)
-    assert grip["torque_negative_center"] == pytest.approx(TRUE["torque"]["R"] - TRUE["torque"]["S"], abs=0.25)
-    assert sensor["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=0.25)
+    for term, d in (("positive", "L"), ("negative", "R")):
+        assert grip["torque_%s_center" % term] == pytest.approx(TRUE["torque"][d] - TRUE["torque"]["S"],
+                                                                abs=TORQUE_TOLERANCE)
+    assert sensor["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=TORQUE_TOLERANCE)
     # the angle terms do not depend on the torque input
     for k in ("angle_low_center", "angle_middle_width", "angle_high_width"):
         assert grip[k] == sensor[k]
@@ -290,9 +303,9 @@ def test_grip_terms_are_the_relaxed_hand_and_the_deliberate_twist():
     r2 = analysis.analyse(s)
     assert "grip" not in r2["table1"]["S"]
     with pytest.raises(analysis.AnalysisError, match="no grip torque"):
-        analysis.profile_from(r2, torque_source="grip")
+        calibration.profile_from(r2, torque_source="grip")
     with pytest.raises(analysis.AnalysisError, match="width_rule"):
-        analysis.profile_from(r, width_rule="thirds")
+        calibration.profile_from(r, width_rule="thirds")
 
 
 # ------------------------------------------------------------------ rosbags and the calibrate tool
@@ -350,13 +363,13 @@ def test_calibrate_writes_a_profile_and_leaves_the_bag_alone(tmp_path):
     import yaml
     prof = yaml.safe_load(open(out))
     assert prof["side"] == "right"
-    assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=1.0)
-    assert prof["angle_low_center"] == pytest.approx(TRUE["angle"]["R"], abs=1.0)
-    assert prof["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=0.25)
+    assert prof["angle_high_center"] == pytest.approx(TRUE["angle"]["L"], abs=ANGLE_TOLERANCE)
+    assert prof["angle_low_center"] == pytest.approx(TRUE["angle"]["R"], abs=ANGLE_TOLERANCE)
+    assert prof["torque_neutral_center"] == pytest.approx(TRUE["torque"]["S"], abs=TORQUE_TOLERANCE)
     # the same numbers as the library gives on the same data
-    lib = analysis.profile_from(analysis.analyse(analysis.read_bag(bag)[0]))
+    lib = calibration.profile_from(analysis.analyse(analysis.read_bag(bag)[0]))
     for k, v in lib.items():
-        assert prof[k] == (pytest.approx(v, abs=1e-4) if isinstance(v, float) else v)
+        assert prof[k] == (pytest.approx(v, abs=PROFILE_DIGITS) if isinstance(v, float) else v)
     # it does not overwrite without --force
     r = calibrate(bag, "--side", "right", "--out", out)
     assert r.returncode == 2 and "exists" in r.stderr

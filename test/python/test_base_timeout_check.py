@@ -5,7 +5,6 @@ without --wheels-lifted, and while a base driver is on the master."""
 import os
 import shutil
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -13,19 +12,12 @@ import uuid
 
 import pytest
 import yaml
+from fuzzy_walker.graph import free_port
 
 SIM_TIMEOUT = 0.5  # [s] SimRangerBase's own command timeout
 SIM_DECEL = 4.0    # [m/s^2] its braking (~max_decel)
 FEEDBACK = 0.02    # [s] its 0x221 period: a measurement lands within one period (plus a loaded host's delay)
 SLACK = 0.1        # [s] for this shared machine's scheduling of the two processes
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 @pytest.fixture

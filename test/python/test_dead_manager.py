@@ -10,7 +10,6 @@ import math
 import os
 import signal
 import shutil
-import socket
 import subprocess
 import sys
 import time
@@ -18,6 +17,7 @@ import uuid
 import xmlrpc.client
 
 import pytest
+from fuzzy_walker.graph import free_port
 
 SIM_TIMEOUT = 0.5   # [s] the simulated base's own command timeout
 SIM_DECEL = 4.0     # [m/s^2] its braking
@@ -25,14 +25,6 @@ WALKING = 0.35      # [m/s] the speed that counts as walking before the fault
 MARGIN = 0.05       # [m] the pose's 200 Hz steps, and this shared machine's scheduling of the base's timer
 STILL = 0.005       # [m] travel that counts as none
 SETTLED = 1.0       # [s] no motion for this long is standing
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    p = s.getsockname()[1]
-    s.close()
-    return p
 
 
 class Rig:

@@ -31,16 +31,16 @@ def protocol_script(tasks=3, cc_rating="4", pc_rating="5"):
 # ------------------------------------------------------------------ without ROS
 
 def test_the_plan_is_experiment_1_then_2_each_task_by_repetition():
-    from fuzzy_walker import session
-    p = session.plan(["S", "SL"], 2)
+    from fuzzy_walker import manifest
+    p = manifest.plan(["S", "SL"], 2)
     assert [i["id"] for i in p] == ["e1-S-1", "e1-S-2", "e1-SL-1", "e1-SL-2", "e2-S-1", "e2-S-2", "e2-SL-1", "e2-SL-2"]
     assert {i["controller"] for i in p if i["experiment"] == 1} == {"CC"}
     assert {i["controller"] for i in p if i["experiment"] == 2} == {"PC"}
 
 
 def test_redo_abort_and_interruption_bring_a_trial_back_discard_and_keep_settle_it(tmp_path):
-    from fuzzy_walker import session
-    m = session.Manifest.create(str(tmp_path), "P01", "right", ["S", "SL"], 1, {"min_free_mb": 1})
+    from fuzzy_walker.manifest import Manifest
+    m = Manifest.create(str(tmp_path), "P01", "right", ["S", "SL"], 1, {"min_free_mb": 1})
 
     def attempt(item_id, status):
         item = next(i for i in m.data["plan"] if i["id"] == item_id)
@@ -53,7 +53,7 @@ def test_redo_abort_and_interruption_bring_a_trial_back_discard_and_keep_settle_
     attempt("e1-SL-1", "discarded")
     assert m.next_item()["id"] == "e2-S-1"
     assert [a["attempt"] for a in m.kept(1)] == [4]  # the kept attempt only, not the discarded trial
-    again = session.Manifest.load(str(tmp_path))  # what is on disk: saved by mark_interrupted
+    again = Manifest.load(str(tmp_path))  # what is on disk: saved by mark_interrupted
     assert [a["status"] for a in again.data["attempts"]] == ["redo", "aborted", "interrupted"]
 
 
@@ -83,10 +83,11 @@ def mount_tmpfs(path, size):
 
 
 def test_a_manifest_that_cannot_be_written_keeps_its_previous_version(tmp_path):
-    from fuzzy_walker import session
+    from fuzzy_walker.manifest import Manifest
+    from fuzzy_walker.runfolder import RecordingFailed
     d = mount_tmpfs(str(tmp_path / "small"), "64k")
     try:
-        m = session.Manifest.create(d, "P01", "right", ["S"], 1, {"min_free_mb": 1})
+        m = Manifest.create(d, "P01", "right", ["S"], 1, {"min_free_mb": 1})
         before = open(os.path.join(d, "manifest.json")).read()
         try:  # fill the disk to the last block
             with open(os.path.join(d, "filler"), "wb") as f:
@@ -96,7 +97,7 @@ def test_a_manifest_that_cannot_be_written_keeps_its_previous_version(tmp_path):
         except OSError:
             pass
         m.data["attempts"].append({"id": "e1-S-1", "status": "done", "notes": "y" * 100000})
-        with pytest.raises(session.RecordingFailed):
+        with pytest.raises(RecordingFailed):
             m.save()
         assert open(os.path.join(d, "manifest.json")).read() == before
         assert not os.path.exists(os.path.join(d, "manifest.json.tmp"))
@@ -324,10 +325,9 @@ def test_an_interrupted_session_resumes_and_reports_the_same_trials(walker, full
         if a["experiment"] == 2 and a["status"] == "done":
             assert bag_topics(os.path.join(d, a["bag"]))[2] == {"fuzzy"}, a["bag"]
     # The figures. CC: the same law and parameters in both runs, so the cells differ by the simulation's
-    # trial-to-trial spread (measured: see doc/session.md). PC: each run steers with the calibration of its own
-    # Experiment 1, and the resumed one's has a re-walked trial, so those cells carry that calibration's
-    # difference too (L-PC 0.55 against 0.22 in one fresh-clone run); what must hold there is the fuzzy law's
-    # effect, below the conventional controller's torque in every task.
+    # trial-to-trial spread. PC: each run steers with the calibration of its own Experiment 1, and the resumed
+    # one's has a re-walked trial, so those cells carry that calibration's difference too; what must hold there
+    # is the fuzzy law's effect, below the conventional controller's torque in every task.
     for key in ("S-CC", "S-PC", "R-CC", "R-PC", "L-CC", "L-PC"):
         print("Table III |tau| %s: %.3f uninterrupted, %.3f resumed" % (key, s0["table3"][key]["abs"], s1["table3"][key]["abs"]))
     for task in ("S", "R", "L"):
@@ -337,10 +337,11 @@ def test_an_interrupted_session_resumes_and_reports_the_same_trials(walker, full
             assert s["table3"][task + "-PC"]["abs"] < s["table3"][task + "-CC"]["abs"], task
 
 
-# a trial's bag is 2.3-3.4 MB here (ft/handle at the simulated sensor's 100 Hz, odometry, states)
+# [MB] left above the floor: room for one trial's bag (a few MB: ft/handle at the simulated sensor's 100 Hz, the
+# odometry, the states), not for three
 DISK_MARGIN_MB = 4
-# [N m] of mean |wrist torque| in a CC cell between two runs of the same short session: measured here at most
-# 0.07 and 0.12 (six cells, two pairs of runs), 0.04 in the CC cells of a third; the margin is for a busy machine
+# [N m] of mean |wrist torque| between the CC cells of two runs of the same short session: the simulation's
+# trial-to-trial spread, with room for a busy machine
 TABLE3_SPREAD = 0.25
 
 
