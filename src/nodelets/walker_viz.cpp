@@ -61,14 +61,16 @@ class WalkerVizNodelet : public nodelet::Nodelet {
     pub_ = nh.advertise<visualization_msgs::MarkerArray>(
         "viz/markers", 2, [this](const ros::SingleSubscriberPublisher&) { updateInputs(); },
         [this](const ros::SingleSubscriberPublisher&) { updateInputs(); });
-    timer_ = nh.createTimer(ros::Duration(1.0 / rate), &WalkerVizNodelet::tick, this);
+    // stopped until viz/markers has a subscriber: with nobody watching, the nodelet costs no wake-ups
+    timer_ = nh.createTimer(ros::Duration(1.0 / rate), &WalkerVizNodelet::tick, this, false, false);
   }
 
-  // Inputs while viz/markers has a subscriber; none (and nothing kept from before) otherwise.
+  // Inputs and the timer while viz/markers has a subscriber; none (and nothing kept from before) otherwise.
   void updateInputs() {
     const bool wanted = pub_.getNumSubscribers() > 0;
     if (wanted == !subs_.empty()) return;
     if (!wanted) {
+      timer_.stop();
       subs_.clear();
       skeleton_.reset();
       abduction_.reset();
@@ -88,6 +90,7 @@ class WalkerVizNodelet : public nodelet::Nodelet {
     subs_.push_back(nh.subscribe<ControllerState>("controller/state", 2,
                                                   [this](const ControllerState::ConstPtr& m) { state_ = m; }));
     subs_.push_back(nh.subscribe<SafetyState>("safety/state", 2, [this](const SafetyState::ConstPtr& m) { safety_ = m; }));
+    timer_.start();
   }
 
   visualization_msgs::Marker marker(const std::string& ns, int type, const std::string& frame) const {

@@ -32,7 +32,7 @@ from walker_test_util import arm_walker, Collector, wait_for_subscriber
 DRIVING = lambda m: m.twist.linear.x > 0.2  # noqa: E731  straight and slow: no camera, vision degraded
 STOPPED = lambda m: m.twist.linear.x == 0.0 and m.twist.angular.z == 0.0  # noqa: E731
 LEAD_SHARE = 0.3  # the step comes this share of the watchdog's timeout after the input stopped
-PLACEMENT_TRIES = 3  # a step this process wrote too late (it was descheduled) is tried again, this often
+PLACEMENT_TRIES = 6  # a step this process wrote too late (descheduled, or a slow unload) is tried again, this often
 
 
 def linear(frame):

@@ -50,6 +50,11 @@ class LazyOutputs(unittest.TestCase):
         viz.sub.unregister()
         self.assertTrue(wait_until(lambda: subscribers(wrench) == [], 10.0),
                         "ft/wrench still subscribed after the last marker subscriber left: %s" % subscribers(wrench))
+        # a new subscriber starts it all again (the marker timer was stopped with the inputs)
+        again = Collector("viz/markers", MarkerArray)
+        self.assertTrue(wait_until(lambda: any(m.ns == "wrench_force" for _, a in list(again.items) for m in a.markers), 10.0),
+                        "no markers for a second subscriber after the first left")
+        again.sub.unregister()
 
     def admittance_active(self, diag, timeout):
         """The admittance controller's 'active' diagnostic value, once it has reported after now. The updater's
