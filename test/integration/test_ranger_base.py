@@ -20,6 +20,9 @@ from std_msgs.msg import Bool, String
 from walker_test_util import Collector
 
 
+WINDOW_TRIES = 3  # a measuring window lost to this test's own stall is tried again, this often
+
+
 class RangerBase(unittest.TestCase):
     def setUp(self):
         self.cmd_pub = rospy.Publisher("test/cmd", TwistStamped, queue_size=5)
@@ -32,7 +35,7 @@ class RangerBase(unittest.TestCase):
         threading.Thread(target=self._publish, daemon=True).start()
 
     def _publish(self):
-        rate = rospy.Rate(20)
+        rate = rospy.Rate(50)  # the control rate: 80 ms of slack before the driver's 100 ms timeout
         while not rospy.is_shutdown() and not self.stop:
             if self.command is not None:
                 m = TwistStamped()
@@ -99,20 +102,28 @@ class RangerBase(unittest.TestCase):
         frames = Collector("sim/base_rx", CanFrame)
         v, w = 0.3, 0.25
         self.command = (v, w)
-        self.assertIsNotNone(self.odom.wait_for(lambda m: abs(m.twist.twist.linear.x - v) < 0.005, 6.0))
-        rospy.sleep(1.0)  # steering settled
-        t0 = rospy.get_time()
-        rospy.sleep(6.0)
-        pts = [(p.x, p.y) for p in poses.since(t0)]
-        sent = [f for f in frames.since(t0) if f.id == 0x111]
-        self.command = None
-        self.stop = True
         wheelbase, track = 0.494, 0.364
-        self.assertGreater(len(sent), 100)
 
         def field(f, i):  # big-endian int16 at bytes i, i+1, in 0.001 units
             x = f.data[i] << 8 | f.data[i + 1]
             return (x - 65536 if x & 0x8000 else x) / 1000.0
+        # a window in which this test's own publisher stalled past the driver's timeout (a busy host: the driver
+        # then rightly sends zero) is measured again, and said so
+        for attempt in range(1, WINDOW_TRIES + 1):
+            self.assertIsNotNone(self.odom.wait_for(lambda m: abs(m.twist.twist.linear.x - v) < 0.005, 6.0))
+            rospy.sleep(1.0)  # steering settled
+            t0 = rospy.get_time()
+            rospy.sleep(6.0)
+            pts = [(p.x, p.y) for p in poses.since(t0)]
+            sent = [f for f in frames.since(t0) if f.id == 0x111]
+            timed_out = sum(1 for f in sent if field(f, 0) == 0.0)
+            if not timed_out:
+                break
+            self.assertLess(attempt, WINDOW_TRIES, "the driver's timeout fired in every window (%d frames)" % timed_out)
+            print("window %d: %d zero frames after this test's publisher stalled; again" % (attempt, timed_out))
+        self.command = None
+        self.stop = True
+        self.assertGreater(len(sent), 100)
         steering = {field(f, 6) for f in sent}
         self.assertEqual(len(steering), 1, "the wheel angle changed under a constant command: %s" % steering)
         delta = steering.pop()

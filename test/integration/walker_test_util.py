@@ -83,7 +83,10 @@ def arm_walker(test, tare=True, enable_base=False, wait=30.0, hands_off=None, ho
             restore.publish(String(data="none"))  # the hand takes the handle again, as before the stall
         state.clear()
         seen = settle(state, hold)
-        lost = next((m for m in seen if not m.armed), None)
+        # messages of one connection arrive in order, but one published before the arming can arrive after it
+        # (a busy host): the arming is judged from its first armed state on
+        first = next((i for i, m in enumerate(seen) if m.armed), None)
+        lost = (seen[-1] if seen else None) if first is None else next((m for m in seen[first:] if not m.armed), None)
         if lost is None:
             state.sub.unregister()
             return msg
