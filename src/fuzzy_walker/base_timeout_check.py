@@ -27,17 +27,17 @@ def probe_path():
 
 
 def base_driver_running():
-    """The node that publishes base/interface (a ranger_base) on a running master, or None."""
+    """The node that publishes base/interface (a ranger_base) on a running master, or None; "unknown: <why>" when
+    a master is up but will not say (refused then, like a driver: two programs must not command one base)."""
+    import rosgraph
+    if not rosgraph.is_master_online():
+        return None
     try:
-        import rosgraph
-        if not rosgraph.is_master_online():
-            return None
-        master = rosgraph.Master("/base_timeout_check")
-        for topic, nodes in master.getSystemState()[0]:
+        for topic, nodes in rosgraph.Master("/base_timeout_check").getSystemState()[0]:
             if topic.endswith("/base/interface") and nodes:
                 return nodes[0]
-    except Exception:  # noqa: BLE001  (no master reachable: nothing running on it)
-        return None
+    except Exception as e:  # noqa: BLE001  (any failure of the query: not known to be free)
+        return "unknown (the ROS master did not answer: %s)" % e
     return None
 
 

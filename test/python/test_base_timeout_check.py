@@ -44,7 +44,9 @@ def graph(tmp_path):
         deadline = time.monotonic() + 30.0
         while time.monotonic() < deadline:
             r = subprocess.run(["rostopic", "list"], env=env, capture_output=True, text=True)
-            if r.returncode == 0 and ("/sim/base_pose" in r.stdout) and (not fake_driver or "/base/interface" in r.stdout):
+            # the fake driver counts once it publishes: the simulated base subscribes to base/interface itself,
+            # so the topic is listed before the driver has registered
+            if r.returncode == 0 and "/sim/base_pose" in r.stdout and (not fake_driver or driver_publishes(env)):
                 return env, wire
             time.sleep(0.3)
         raise AssertionError("the simulated base did not come up")
@@ -56,6 +58,12 @@ def graph(tmp_path):
         except (ProcessLookupError, subprocess.TimeoutExpired):
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
+
+
+def driver_publishes(env):
+    r = subprocess.run(["rostopic", "info", "/base/interface"], env=env, capture_output=True, text=True)
+    publishers = r.stdout.split("Publishers:")[-1].split("Subscribers:")[0]
+    return r.returncode == 0 and "/some_base" in publishers
 
 
 def walker_file(tmp_path):
