@@ -47,6 +47,7 @@ endfunction()
 catkin_python_setup()
 add_message_files(FILES Keypoint3D.msg Skeleton.msg Keypoint2D.msg Keypoints2D.msg Abduction.msg HandleInput.msg
   ControllerState.msg SafetyState.msg SimUser.msg CommandTiming.msg CanFrame.msg SampleReceipts.msg)
+add_service_files(FILES SessionCommand.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # must precede catkin_package()
 set(FW_CFGS FuzzyController Admittance Abduction Safety Handle)

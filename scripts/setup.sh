@@ -26,6 +26,7 @@ common_apt=(
   fuzzylite libfuzzylite-dev      # the fuzzylite oracle's CLI and the benchmark's reference library
   qemu-system-x86 busybox-static kmod  # the CAN test VM
   openbox                         # a window manager for rviz screenshots under Xvfb
+  tmux                            # the session's terminal mode tried at 80 columns (test_session_e2e.py)
 )
 if [ "$os_id" = debian ] && [ "$os_version" = 12 ]; then
   branch=debian12

@@ -4,16 +4,19 @@ atomically after every change of an attempt's status, and all a resumed session 
 
 An attempt's status: recording (under way), done (kept), redo and aborted (set aside: the trial comes again),
 discarded (dropped, with its reason), interrupted (the session stopped during it: it comes again), failed (the
-recording failed). A plan item with an attempt done or discarded is settled.
+recording failed), skipped (not run: its block ended early or the plan was trimmed; no bag). A plan item with
+an attempt done, discarded or skipped is settled. Beside them: the readiness checklists, the adverse events,
+the rests and the refusals of the calibration, each kept as it happens.
 """
 import datetime
 import json
 import os
+import threading
 
 from fuzzy_walker.runfolder import write_atomic
 
 VERSION = 1
-FINAL = ("done", "discarded")  # the statuses that settle a plan item
+FINAL = ("done", "discarded", "skipped")  # the statuses that settle a plan item
 # the controller of each of the paper's experiments: Experiment 1 CC, Experiment 2 PC (the calibrated profile)
 CONTROLLERS = {"CC": "conventional controller", "PC": "fuzzy controller"}
 EXPERIMENTS = ((1, "CC"), (2, "PC"))
@@ -31,13 +34,20 @@ class Manifest:
 
     def __init__(self, folder, data):
         self.folder, self.data = folder, data
+        self.lock = threading.RLock()  # the ROS service's thread records events and notes too
+
+    @staticmethod
+    def _lists(data):
+        for key in ("checklists", "events", "rests", "refusals"):
+            data.setdefault(key, [])
+        return data
 
     @classmethod
     def create(cls, folder, participant, side, tasks, reps, options):
         data = {"version": VERSION, "participant": participant, "side": side, "tasks": tasks, "repetitions": reps,
                 "created": datetime.datetime.now().isoformat(timespec="seconds"), "options": options,
                 "plan": plan(tasks, reps), "attempts": [], "likert": {}, "calibration": None, "phase": "experiment1"}
-        m = cls(folder, data)
+        m = cls(folder, cls._lists(data))
         m.save()
         return m
 
@@ -48,11 +58,50 @@ class Manifest:
             data = json.load(f)
         if data.get("version") != VERSION:
             raise ValueError("%s is not a session manifest of this version" % path)
-        return cls(folder, data)
+        return cls(folder, cls._lists(data))
 
     def save(self):
         """Write manifest.json atomically (RecordingFailed when the disk refuses; the previous version stays)."""
-        write_atomic(os.path.join(self.folder, "manifest.json"), json.dumps(self.data, indent=1, sort_keys=True))
+        with self.lock:
+            write_atomic(os.path.join(self.folder, "manifest.json"), json.dumps(self.data, indent=1, sort_keys=True))
+
+    def skip(self, item, reason):
+        """`item` settled without a run (its block ended early, the plan trimmed), with the reason."""
+        self.data["attempts"].append(dict(item, attempt=len(self.attempts_of(item["id"])) + 1, bag=None,
+                                          status="skipped", notes="", reason=reason, start=None, end=None))
+
+    def skip_rest_of(self, experiment, reason):
+        """Every unsettled trial of `experiment` skipped; saved. Returns how many."""
+        left = [i for i in self.data["plan"] if i["experiment"] == experiment and not self.settled(i)]
+        for i in left:
+            self.skip(i, reason)
+        self.save()
+        return len(left)
+
+    def trim(self, tasks, reps, reason):
+        """The unsettled trials outside `tasks` or beyond `reps` repetitions (the trials added after a refused
+        calibration excepted: they are extra by design) skipped (--resume trimming); saved."""
+        left = [i for i in self.data["plan"] if not self.settled(i) and (
+            i["task"] not in tasks or (i["repetition"] > reps and not i.get("added")))]
+        for i in left:
+            self.skip(i, reason)
+        self.save()
+        return len(left)
+
+    def add_repetition(self, experiment):
+        """One more repetition of every task in `experiment`, after its other trials (more Experiment-1 trials
+        after a refused calibration); saved. Returns the new items."""
+        mine = [i for i in self.data["plan"] if i["experiment"] == experiment]
+        ctrl = mine[0]["controller"]
+        new = []
+        for task in self.data["tasks"]:
+            rep = max([i["repetition"] for i in mine if i["task"] == task] or [0]) + 1
+            new.append({"id": "e%d-%s-%d" % (experiment, task, rep), "experiment": experiment, "controller": ctrl,
+                        "task": task, "repetition": rep, "added": True})
+        at = self.data["plan"].index(mine[-1]) + 1
+        self.data["plan"][at:at] = new
+        self.save()
+        return new
 
     def attempts_of(self, item_id):
         return [a for a in self.data["attempts"] if a["id"] == item_id]

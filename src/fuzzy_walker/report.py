@@ -128,15 +128,13 @@ TORQUE_TEXT = {"grip": "the grip torque ft/handle grip_torque, the working hand'
                None: "none recorded"}
 
 
-def write_session_report(folder):
-    """report.md, its figures and summary.json of the session in `folder`, from the folder alone. Returns the
-    report's text."""
+def session_data(folder):
+    """A session folder read once: its manifest, the kept Experiment-1 series and their analysis (or why not),
+    every kept trial's recording and the trials and safety states by controller. The session's report and the
+    cohort report (fuzzy_walker.cohort) both start here."""
     m = Manifest.load(folder)
     d = m.data
     pid, side = d["participant"], d["side"]
-    lines = ["# Session %s" % pid, "",
-             "Participant %s, working arm %s, tasks %s, %d repetition(s), started %s; phase: %s." % (
-                 pid, side, ",".join(d["tasks"]), d["repetitions"], d["created"], d["phase"]), ""]
     # every kept trial's bag read once: the Experiment-1 analysis's inputs, and what Table III and the rest read
     exp1_series, refusal, recordings = [], None, []
     for a in m.kept():
@@ -156,17 +154,6 @@ def write_session_report(folder):
             result = analysis.analyse(analysis.merge_series(exp1_series), side=side)
         except analysis.AnalysisError as e:
             refusal = e
-    if refusal is not None:
-        lines += ["Experiment 1 cannot be analysed: %s" % refusal, ""]
-    else:
-        lines += ["## Experiment 1 (conventional controller)", "", tables.format_table1({pid: result}),
-                  tables.format_table2({pid: result}), tables.format_terms({pid: result})]
-    cal = d.get("calibration")
-    if cal:
-        lines += ["Profile in Experiment 2: `%s` (%s widths, %s torque)." % (cal["file"], cal["width_rule"],
-                                                                           cal["torque_source"]), ""]
-    elif d.get("refusal"):
-        lines += ["The calibration was refused, so there was no Experiment 2: %s" % d["refusal"], ""]
     trials, safety, torque_src = {}, {}, None
     for a, raw in recordings:
         # the F/T samples and the odometry at their own stamps, the command and the rule at their arrival
@@ -177,22 +164,59 @@ def write_session_report(folder):
         if trial is not None:
             trials.setdefault(a["controller"], {})[(a["task"], a["repetition"])] = trial
         safety.setdefault(a["controller"], []).extend(raw[topics.SAFETY])
-    breakdown = metrics.Breakdown()
+    return {"manifest": m, "exp1_series": exp1_series, "result": result, "refusal": refusal,
+            "recordings": recordings, "trials": trials, "safety": safety, "torque": torque_src}
+
+
+def add_session(breakdown, s):
+    """One session's trials (session_data) into `breakdown`, under its participant id."""
+    pid = s["manifest"].data["participant"]
     for c in CONTROLLERS:
-        breakdown.add(pid, c, trials.get(c, {}), sorted(safety[c], key=lambda x: x[0]) if c in trials else None)
+        breakdown.add(pid, c, s["trials"].get(c, {}),
+                      sorted(s["safety"][c], key=lambda x: x[0]) if c in s["trials"] else None)
+
+
+def write_session_report(folder):
+    """report.md, its figures and summary.json of the session in `folder`, from the folder alone. Returns the
+    report's text."""
+    from fuzzy_walker import protocol_report
+    s = session_data(folder)
+    d = s["manifest"].data
+    pid, side = d["participant"], d["side"]
+    lines = ["# Session %s" % pid, "",
+             "Participant %s, working arm %s, tasks %s, %d repetition(s), started %s; phase: %s." % (
+                 pid, side, ",".join(d["tasks"]), d["repetitions"], d["created"], d["phase"]), ""]
+    result, refusal, recordings, torque_src = s["result"], s["refusal"], s["recordings"], s["torque"]
+    if refusal is not None:
+        lines += ["Experiment 1 cannot be analysed: %s" % refusal, ""]
+    else:
+        lines += ["## Experiment 1 (conventional controller)", "", tables.format_table1({pid: result}),
+                  protocol_report.SAMPLE_LEVEL, "", protocol_report.format_per_trial(
+                      protocol_report.per_trial_table1(s["exp1_series"], side)),
+                  tables.format_table2({pid: result}), tables.format_terms({pid: result})]
+    cal = d.get("calibration")
+    if cal:
+        lines += ["Profile in Experiment 2: `%s` (%s widths, %s torque)." % (cal["file"], cal["width_rule"],
+                                                                           cal["torque_source"]), ""]
+    elif d.get("refusal"):
+        lines += ["The calibration was refused, so there was no Experiment 2: %s" % d["refusal"], ""]
+    breakdown = metrics.Breakdown()
+    add_session(breakdown, s)
     lines += ["## Experiment 2 (the fuzzy controller) against Experiment 1", "",
               "Wrist torque: %s." % TORQUE_TEXT[torque_src], "",
               tables.format_table3(breakdown.t3, list(CONTROLLERS), side),
               tables.format_motion(breakdown.motion, list(CONTROLLERS)), tables.format_safety(breakdown.safety)]
     lines += [tables.markdown_table("**Comfort** (the participant's Likert rating, 1 very uncomfortable - 5 very "
                                     "comfortable).", ["Controller", "rating"],
-                                    [[CONTROLLERS[c], d["likert"].get(c, "not asked")] for c in CONTROLLERS]),
+                                    [[CONTROLLERS[c], protocol_report.rating_text(d["likert"].get(c))]
+                                     for c in CONTROLLERS]),
               tables.markdown_table("## Trials", ["trial", "attempt", "controller", "status", "duration [s]",
                                                   "notes / reason"],
                                     [[a["id"], a["attempt"], a["controller"], a["status"],
                                       "%.1f" % (a["end"] - a["start"]) if a.get("end") else "-",
                                       "; ".join(x for x in (a.get("notes"), a.get("reason")) if x) or "-"]
                                      for a in d["attempts"]])]
+    lines += protocol_report.sections(d)
     names = figures.plot_tasks(folder, breakdown.first, d["tasks"], "session %s" % pid, "participant")
     lines += ["## Figures", "", "Path from the base's odometry against the paper's course laid out from the "
               "start pose (only as good as the odometry and the course on the floor).", ""]

@@ -14,6 +14,7 @@ import threading
 import time
 
 SERVICE_TIMEOUT = 30.0  # [s, wall] for a node's service or reconfigure server to appear
+STATUS_WIDTH = 79  # the status line fits an 80-column terminal without wrapping
 
 
 def reconfigure(params, node="fuzzy_controller", timeout=SERVICE_TIMEOUT):
@@ -82,9 +83,12 @@ class WalkerMonitor:
         import rospy
         from fuzzy_walker.msg import Abduction, ControllerState, SafetyState
         from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import BatteryState
         from std_msgs.msg import Bool
         self.lock = threading.Lock()
         self.state = {}
+        self.side = "?"  # the working arm the status line shows
+        self.trial_start = None  # [s, monotonic] while a trial is recorded: the status line shows its time
 
         def keep(key, value):
             with self.lock:
@@ -94,6 +98,7 @@ class WalkerMonitor:
         rospy.Subscriber("intent/abduction", Abduction, lambda m: keep("abduction", m), queue_size=5)
         rospy.Subscriber("safety/state", SafetyState, lambda m: keep("safety", m), queue_size=5)
         rospy.Subscriber("controller/state", ControllerState, lambda m: keep("controller", m.controller), queue_size=5)
+        rospy.Subscriber("base/battery", BatteryState, lambda m: keep("battery", m.voltage), queue_size=2)
         rospy.Subscriber("base/odom", Odometry, lambda m: keep("odom", (m.twist.twist.linear.x, m.twist.twist.angular.z)),
                          queue_size=5)
 
@@ -104,16 +109,32 @@ class WalkerMonitor:
         return got[1] if got and time.monotonic() - got[0] <= max_age else None
 
     def status(self):
-        """One line for the experimenter: F/T, camera, base, safety rule, abduction, controller in force."""
+        """One line of at most STATUS_WIDTH characters for the experimenter: arming or e-stop, the safety rule in
+        force (when it says more), the base's speed, the battery, F/T and camera health, the time into the trial
+        (or the rest) and the working side."""
         def flag(v):
             return "?" if v is None else ("ok" if v else "FAIL")
         a = self.get("abduction")
-        cam = "?" if a is None else ("ok" if a.valid else "no arm")
-        ang = "%.1f deg" % a.angle_deg if a is not None and a.valid else "-"
+        cam = "?" if a is None else ("ok" if a.valid else "noarm")
         s = self.get("safety")
-        return "F/T %s | camera %s | base %s | safety %s | abduction %s | controller %s" % (
-            flag(self.get("ft")), cam, flag(self.get("base")), s.rule if s is not None else "?", ang,
-            self.get("controller") or "?")
+        arm = "?" if s is None else ("ESTOP" if s.estop else ("ARMED" if s.armed else "disarmed"))
+        rule = "" if s is None or s.rule == arm.lower() else " " + s.rule[:16]
+        odom, volts = self.get("odom"), self.get("battery", 5.0)
+        t = "-" if self.trial_start is None else "%ds" % min(9999, time.monotonic() - self.trial_start)
+        line = "%s%s %sm/s %sV FT:%s cam:%s t:%s side:%s" % (
+            arm, rule, "%+.2f" % odom[0] if odom else "?", "%.1f" % volts if volts else "?", flag(self.get("ft")),
+            cam, t, self.side)
+        return line[:STATUS_WIDTH]
+
+    def wait_moving(self, timeout=120.0, speed=0.2):
+        """Until the base moves forward faster than `speed` [m/s]; False on timeout (wall clock)."""
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < timeout:
+            o = self.get("odom", 0.5)
+            if o is not None and o[0] > speed:
+                return True
+            time.sleep(0.02)
+        return False
 
     def wait_idle(self, timeout=300.0, still_for=1.0):
         """Until the walker has moved and then stood still for still_for seconds (wall clock); False on timeout."""

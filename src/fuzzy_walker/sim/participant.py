@@ -2,6 +2,8 @@
 (sim_trial.launch, as the trials use it) under its own master and clock, and one virtual user who stands
 behind the walker and walks a course whenever the session marks a trial's start (session/event), with the
 behaviour the trial's controller asks of it. So `session` can be run, and tested, without a person.
+When the session marks a stop (its stop keys), the user keeps pushing for REACTION [s, simulated], as a person
+does before noticing, then lets go and stands: the walker must have stopped by the disarm alone meanwhile.
 
   rosrun fuzzy_walker sim_participant --user 5 [--speed 2] [--seed 1] --out DIR
 
@@ -18,6 +20,24 @@ import time
 from fuzzy_walker import graph
 from fuzzy_walker.runfolder import write_atomic
 from fuzzy_walker.sim.world import SimWorld
+
+REACTION = 2.0  # [s, simulated] the user pushes on after a stop mark before letting go
+
+
+class Stopped(Exception):
+    """The session said stop during the walk: the user lets go."""
+
+
+class StoppableWorld(SimWorld):
+    """The simulated world, whose walk ends REACTION after a stop mark (the user letting go)."""
+    walking = False
+    stop_at = None  # [s, simulated] when the user lets go
+
+    def advance(self):
+        super().advance()
+        if self.walking and self.stop_at is not None and self.t >= self.stop_at:
+            self.walking, self.stop_at = False, None
+            raise Stopped()
 
 
 def main(argv=None):
@@ -37,7 +57,7 @@ def main(argv=None):
         if not graph.wait_master():
             print("sim_participant: no ROS master came up (see %s)" % logs, flush=True)
             return 1
-        world = SimWorld(a.seed, a.speed)
+        world = StoppableWorld(a.seed, a.speed)
         if not world.wait_ready():
             return 1
         import rospy
@@ -51,6 +71,8 @@ def main(argv=None):
                 return
             if e.get("event") == "start" and e.get("task") in ("S", "SL", "SR"):
                 starts.append(e)
+            elif e.get("event") == "stop" and world.walking and world.stop_at is None:
+                world.stop_at = world.t + REACTION
         rospy.Subscriber("session/event", String, event, queue_size=10)
         world.meet(a.user)
         write_atomic(os.path.join(a.out, "master_uri"), os.environ["ROS_MASTER_URI"])
@@ -66,7 +88,15 @@ def main(argv=None):
                 seen.add(key)
                 ctrl = "CC" if e.get("controller") == "CC" else "PC"
                 t0 = time.monotonic()
-                res = world.run_trial(a.user, e["task"], int(e.get("repetition", 1)), ctrl)
+                world.walking, world.stop_at = True, None
+                try:
+                    res = world.run_trial(a.user, e["task"], int(e.get("repetition", 1)), ctrl)
+                except Stopped:
+                    print("sim_participant: stopped %s rep %s as %s when the session said stop, %.1f s wall" % (
+                        e["task"], e.get("repetition"), ctrl, time.monotonic() - t0), flush=True)
+                    continue
+                finally:
+                    world.walking = False
                 print("sim_participant: walked %s rep %s as %s: %s in %.1f s wall" % (
                     e["task"], e.get("repetition"), ctrl, "finished" if res["completed"] else "not finished",
                     time.monotonic() - t0), flush=True)
