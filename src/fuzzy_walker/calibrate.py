@@ -65,7 +65,10 @@ def main(argv=None):
     with open(tmp, "w") as f:
         f.write(calibration.profile_yaml(prof, ", ".join(os.path.basename(b) for b in a.bags), a.width_rule))
     os.replace(tmp, out)
-    print("calibrate: wrote %s" % a.out)
+    for n in prof.get("notes", []):
+        print("calibrate: %s" % n)
+    print("calibrate: wrote %s (%s widths, %s torque%s)" % (a.out, a.width_rule, a.torque_source,
+                                                           ", an unused term: see the notes above" if prof.get("notes") else ""))
     return 0
 
 

@@ -14,7 +14,12 @@ and with one of two torque inputs:
   counters the push all the time, so the straight-walking grip torque is about -(r x F), not zero; a
   relaxed hand under the fuzzy controller gives zero. So Neutral is centred on 0 and Negative / Positive on
   the deliberate twist: the turn segments' mean minus the straight segments' mean.
-A recording that cannot separate the directions is refused (analysis.AnalysisError, saying why).
+A direction whose mean does not separate from straight walking on one input (a turn posture on the wrong side
+of the straight one, or terms narrower than the controller accepts) gets an unused term on that input: one
+that straight walking and that direction's own samples never prefer to Middle (UNUSED_Z sds of Middle away), so
+that direction steers by the other input alone; the profile's `notes` say which and why. A recording is refused
+(analysis.AnalysisError, saying why) only when a direction has no samples, or separates on neither input, or
+neither turn separates on the same input.
 
 Units: deg, N m.
 """
@@ -55,16 +60,14 @@ def crossover(m1, s1, m2, s2):
 
 
 def _check_order(centres, names, what, unit):
-    """centres ascending by the term order; names: the directions (L/S/R) they come from."""
+    """centres ascending by the term order; names: the directions (L/S/R) they come from. Returns, per outer
+    term (Low, High), None when it separates from Middle, else why not."""
     if not all(np.isfinite(centres)):
         raise AnalysisError("%s: a direction has no samples (means %s); record left turns, straight walking "
                             "and right turns" % (what, [round(float(c), 3) for c in centres]))
-    bad = ["%s %.2f is not above %s %.2f %s (short by %.2f %s)"
-           % (names[i + 1], centres[i + 1], names[i], centres[i], unit, centres[i] - centres[i + 1], unit)
-           for i in range(2) if not centres[i + 1] > centres[i]]
-    if bad:
-        raise AnalysisError("%s means do not separate the directions: %s; this recording cannot calibrate the "
-                            "fuzzy terms" % (what, "; ".join(bad)))
+    return ["%s %.2f is not above %s %.2f %s (short by %.2f %s)"
+            % (names[i + 1], centres[i + 1], names[i], centres[i], unit, centres[i] - centres[i + 1], unit)
+            if not centres[i + 1] > centres[i] else None for i in range(2)]
 
 
 # The paper's table reads a Positive sensor torque at Middle abduction as Straight: with one hand, Positive there
@@ -77,6 +80,20 @@ MIN_SEPARATION = 1.64  # [sd of the middle direction] no crossover nearer Middle
 # the outer term is at least as wide as Middle and has the larger membership at every posture beyond it (a
 # narrower Gaussian would hand extreme postures back to Middle).
 OUTER_BEYOND = 1.0
+
+
+UNUSED_Z = 4.0  # [sd of the middle direction] where an unused outer term starts to beat Middle (6e-5 beyond)
+BOUNDS = {"deg": (0.0, 180.0), "N m": (-50.0, 50.0)}  # FuzzyController.cfg's centre ranges
+
+
+def _unused(side, mid, w_mid, sd_mid, bound):
+    """An outer term (side -1: Low, +1: High) that beats Middle only beyond UNUSED_Z sds of Middle: centred as far
+    again beyond that point, as wide as that makes it meet Middle there (Gaussian memberships are equal where
+    the two are equally many widths away), inside the cfg's range."""
+    x = mid + side * UNUSED_Z * max(sd_mid, w_mid)
+    c = mid + 2.0 * side * UNUSED_Z * max(sd_mid, w_mid)
+    c = max(c, bound[0] + MIN_TERM_WIDTH) if side < 0 else min(c, bound[1] - MIN_TERM_WIDTH)
+    return c, max(MIN_TERM_WIDTH, w_mid * abs(c - x) / abs(x - mid)) if side * (c - x) > 0 else MIN_TERM_WIDTH
 
 
 def _terms(centres, sds, rule):
@@ -98,19 +115,43 @@ def _terms(centres, sds, rule):
 
 
 def _three(centres, sds, names, what, unit, rule):
-    _check_order(centres, names, what, unit)
-    terms = _terms(centres, sds, rule)
-    if min(w for _, w in terms) < MIN_TERM_WIDTH:
-        raise AnalysisError("%s means %.3f, %.3f, %.3f %s lie too close together to separate the directions (a "
-                            "term would be narrower than the controller's smallest width, %.2f)"
-                            % ((what,) + tuple(centres) + (unit, MIN_TERM_WIDTH)))
-    return terms
+    """(terms, unused): the three terms, and per outer term (Low, High) None or why it is unused."""
+    why = _check_order(centres, names, what, unit)
+    for k in (0, 1):  # a separating side whose terms would still be narrower than the controller accepts
+        t = _terms(*_mirrored(centres, sds, k), rule) if why[k] is None else None
+        if t is not None and min(t[2 * k][1], t[1][1]) < MIN_TERM_WIDTH:
+            why[k] = "%s and %s %s means %.3f %s apart, closer than the controller's smallest width (%.2f)" % (
+                names[2 * k], names[1], what, abs(centres[2 * k] - centres[1]), unit, MIN_TERM_WIDTH)
+    if why[0] and why[1]:
+        raise AnalysisError("%s means do not separate either turn from straight walking: %s; this recording "
+                            "cannot calibrate the fuzzy terms" % (what, "; ".join(why)))
+    if not (why[0] or why[1]):
+        return _terms(centres, sds, rule), why
+    # Middle's width from the separating side alone; the other side's term unused
+    keep = 0 if why[1] else 1
+    terms = _terms(*_mirrored(centres, sds, keep), rule)
+    sd_mid = sds[1] if np.isfinite(sds[1]) and sds[1] > 0 else 0.0
+    k = 1 - keep
+    terms[2 * k] = _unused(2 * k - 1, centres[1], terms[1][1], sd_mid, BOUNDS[unit])
+    return terms, why
+
+
+def _mirrored(centres, sds, keep):
+    """centres and sds with the other outer direction replaced by the mirror image, about Middle, of the one
+    kept (0: Low, 1: High): terms from them take Middle's width from the kept side alone."""
+    c, s = list(centres), list(sds)
+    if keep == 0:
+        c[2], s[2] = 2 * c[1] - c[0], s[0]
+    else:
+        c[0], s[0] = 2 * c[1] - c[2], s[2]
+    return c, s
 
 
 def profile_from(result, width_rule="paper", torque_source="sensor"):
-    """Fuzzy-controller parameters (config/users/*.yaml keys, all of them cfg keys) from an analysis result, by
-    the width rule (paper | spread, for the angle and the torque terms) and with the torque_source's terms
-    (sensor | grip; the module docstring says how each is placed)."""
+    """Fuzzy-controller parameters (config/users/*.yaml keys, all of them cfg keys but `notes`) from an analysis
+    result, by the width rule (paper | spread, for the angle and the torque terms) and with the torque_source's
+    terms (sensor | grip; the module docstring says how each is placed). `notes`, present only when a term is
+    unused, says which direction lost which input and why."""
     if width_rule not in WIDTH_RULES or torque_source not in TORQUE_SOURCES:
         raise AnalysisError("width_rule must be one of %s and torque_source one of %s (got %r, %r)"
                             % (WIDTH_RULES, TORQUE_SOURCES, width_rule, torque_source))
@@ -118,8 +159,8 @@ def profile_from(result, width_rule="paper", torque_source="sensor"):
     # term order Low, Middle, High: a right arm's Low is its right-turn posture
     order = "RSL" if result["side"] == "right" else "LSR"
     # centres from the smoothed means (Table I); spreads from the unsmoothed inputs the controller reads
-    ang = _three([t1[k]["angle"][0] for k in order], [t1[k]["angle_raw"][1] for k in order], order,
-                 "angle", "deg", width_rule)
+    ang, ang_why = _three([t1[k]["angle"][0] for k in order], [t1[k]["angle_raw"][1] for k in order], order,
+                          "angle", "deg", width_rule)
     if torque_source == "sensor":
         tc = [t1[k]["torque"][0] for k in "RSL"]
         tsd = [t1[k]["torque_raw"][1] for k in "RSL"]
@@ -130,8 +171,21 @@ def profile_from(result, width_rule="paper", torque_source="sensor"):
         straight = t1["S"]["grip"][0]
         tc = [t1["R"]["grip"][0] - straight, 0.0, t1["L"]["grip"][0] - straight]
         tsd = [t1[k]["grip_raw"][1] for k in "RSL"]
-    tq = _three(tc, tsd, "RSL", "%s torque" % torque_source, "N m", width_rule)
+    tq, tq_why = _three(tc, tsd, "RSL", "%s torque" % torque_source, "N m", width_rule)
+    # which direction each unused term belongs to: the angle's Low / High by the arm, the torque's R / L
+    unused_angle = {order[2 * k]: w for k, w in enumerate(ang_why) if w}
+    unused_torque = {"RL"[k]: w for k, w in enumerate(tq_why) if w}
+    both = sorted(set(unused_angle) & set(unused_torque))
+    if both:
+        raise AnalysisError("%s separates neither by posture (%s) nor by torque (%s); this recording cannot "
+                            "calibrate the fuzzy terms" % (both[0], unused_angle[both[0]], unused_torque[both[0]]))
+    notes = ["posture not used for %s: %s; %s steers by the %s torque alone" % (d, w, d, torque_source)
+             for d, w in sorted(unused_angle.items())]
+    notes += ["%s torque not used for %s: %s; %s steers by the posture alone" % (torque_source, d, w, d)
+              for d, w in sorted(unused_torque.items())]
     prof = {"side": result["side"], "torque_source": torque_source}
+    if notes:
+        prof["notes"] = notes  # not a cfg key: controllers.fuzzy_params leaves it out
     if torque_source == "grip":
         prof.update(GRIP_RULES)
     for (c, w), name in zip(ang, ("low", "middle", "high")):
@@ -183,4 +237,5 @@ def profile_yaml(prof, source, width_rule="paper"):
         lines.append("%s_width: %.4f" % (k, prof[k + "_width"]))
     for k in sorted(x for x in prof if x.startswith("rule_")):
         lines.append("%s: %d  # differs from the paper's table (see calibration.GRIP_RULES)" % (k, prof[k]))
+    lines += ["# Note: %s." % n for n in prof.get("notes", [])]
     return "\n".join(lines) + "\n"

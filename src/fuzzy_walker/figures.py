@@ -7,7 +7,7 @@ from fuzzy_walker.controllers import ORDER
 from fuzzy_walker.sim import model
 
 # each controller's colour in every figure
-COLOURS = {"CC": "tab:red", "PC": "tab:blue", "PC-paper": "tab:blue", "PC-improved": "tab:green",
+COLOURS = {"CC": "tab:red", "CC-grip": "tab:gray", "PC": "tab:blue", "PC-paper": "tab:blue", "PC-improved": "tab:green",
            "PC-grip": "tab:orange", "PC-spread": "tab:purple", "PC-adapt": "tab:brown", "PC-all": "tab:cyan",
            "PC-improved-w15": "tab:olive", "PC-improved-t3": "tab:pink"}
 

@@ -15,7 +15,7 @@ import sys
 import numpy as np
 
 from fuzzy_walker import analysis, figures, metrics, tables, topics
-from fuzzy_walker.controllers import VARIANTS
+from fuzzy_walker.controllers import VARIANTS, describe, fuzzy
 from fuzzy_walker.manifest import CONTROLLERS, Manifest
 from fuzzy_walker.runfolder import write_atomic
 
@@ -26,6 +26,16 @@ def by_key(d):
 
 
 # ------------------------------------------------------------------ the simulated trials
+
+def scenario_text(args):
+    """The run's scenario additions to the virtual users (trial --grip-offset, --max-wrist), or the default."""
+    parts = []
+    if getattr(args, "grip_offset", 0.0):
+        parts.append("every hand pushes %.3f m further out than the configured grip point" % args.grip_offset)
+    if getattr(args, "max_wrist", None) is not None:
+        parts.append("every wrist at most %.1f N m" % args.max_wrist)
+    return "; ".join(parts) or "the default population (virtual_users.yaml as it is)"
+
 
 def write_trial_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete_by=None):
     """report.md and summary.json of a trial run in `out`. args: the run's (users, tasks, reps, seed, speed,
@@ -71,14 +81,15 @@ def write_trial_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete
                  " ".join(sys.argv), args.reps, ",".join(map(str, args.users)), ",".join(args.tasks), args.seed,
                  args.speed),
              "", "Controllers: CC, the conventional torque-only admittance law (Experiment 1); %s." % "; ".join(
-                 "%s, the fuzzy law with %s" % (v, VARIANTS[v].describe()) for v in args.variants),
+                 describe(v) for v in args.variants),
              "", "Posture drift after calibration (Experiment 2 only): %s." % (
                  "%.2f deg/min, carried over each session's trials" % args.posture_drift if args.posture_drift
                  else "none (the default)"),
+             "", "Scenario: %s." % scenario_text(args),
              "", "## Experiment 1 (conventional controller)", "",
              tables.format_table1(analysed), tables.format_table2(analysed),
              "Thresholds derived per user and variant: `thresholds/userN_<variant>.yaml`.", "",
-             tables.format_terms(analysed, sorted({(VARIANTS[v].rule, VARIANTS[v].source) for v in args.variants})),
+             tables.format_terms(analysed, sorted({(VARIANTS[v].rule, VARIANTS[v].source) for v in fuzzy(args.variants)})),
              "## Experiment 2 (the fuzzy controllers with those thresholds)", "",
              tables.format_table3(breakdown.t3, ctrls)]
     for v in args.variants:
@@ -106,6 +117,7 @@ def write_trial_report(out, args, exp1, bags, raw_by_bag, incomplete, incomplete
                "table3": {u: by_key(breakdown.t3[u]) for u in breakdown.t3},
                "motion": by_key(breakdown.motion), "safety": by_key(breakdown.safety), "false_stops": by_key(stops),
                "adaptation": by_key(adaptation), "posture_drift": args.posture_drift,
+               "scenario": scenario_text(args),
                "false_stop_count": sum(len(v) for v in stops.values())}
     write_atomic(os.path.join(out, "summary.json"), json.dumps(summary, indent=1, default=float))
     return text

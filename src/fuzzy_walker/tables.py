@@ -147,7 +147,7 @@ CALIBRATIONS = (("paper", "sensor"), ("spread", "grip"))  # the paper's, the imp
 def format_terms(results, calibrations=CALIBRATIONS):
     """The terms each calibration gives from Experiment-1 analyses ({user: result}), as centre / width, and how
     often that session's straight walking would have fired Low or High more strongly than Middle under them."""
-    rows = []
+    rows, notes = [], []
     for user, result in results.items():
         for rule, source in calibrations:
             try:
@@ -155,6 +155,7 @@ def format_terms(results, calibrations=CALIBRATIONS):
             except analysis.AnalysisError as e:
                 rows.append([user, rule, source, "refused: %s" % e])
                 continue
+            notes += ["- user %s, %s widths on the %s torque: %s." % (user, rule, source, n) for n in p.get("notes", [])]
             lo, hi = calibration.straight_misfires(result, p)
             rows.append([user, rule, source] + ["%.2f / %.2f" % (p[k + "_center"], p[k + "_width"]) for k in (
                 "angle_low", "angle_middle", "angle_high", "torque_negative", "torque_neutral", "torque_positive")]
@@ -163,7 +164,7 @@ def format_terms(results, calibrations=CALIBRATIONS):
         "**Terms.** Centre / width of each calibration's terms (angles [deg], torques [N m]) and how often "
         "Experiment-1 straight walking would have had Low or High stronger than Middle under them.",
         ["User", "widths", "torque", "Low", "Middle", "High", "Negative", "Neutral", "Positive",
-         "straight as Low / High"], rows)
+         "straight as Low / High"], rows) + ("\n".join(notes) + "\n\n" if notes else "")
 
 
 def format_adaptation(rows):

@@ -3,7 +3,8 @@
 
   rosrun fuzzy_walker trial [--full] [--users 1,2,3,4,5] [--tasks S,SL,SR] [--reps N] [--speed X]
                             [--seed N | --seeds 1,2,3] [--variants PC-paper,PC-improved | ablation]
-                            [--posture-drift DEG_PER_MIN] [--out-root DIR] [--rviz]
+                            [--posture-drift DEG_PER_MIN] [--grip-offset M] [--max-wrist NM]
+                            [--out-root DIR] [--rviz]
 
 Starts its own ROS master and launch/sim_trial.launch (simulated Axia80 over RDT/UDP read by the FtDriver
 nodelet, simulated Ranger Mini V3 on the in-process CAN wire behind the RangerBase nodelet, the whole walker
@@ -32,7 +33,7 @@ import sys
 import time
 
 from fuzzy_walker import analysis, calibration, graph, report, topics, walker_client
-from fuzzy_walker.controllers import ABLATION, CONVENTIONAL, DEFAULT_ABDUCTION_WINDOW, VARIANTS
+from fuzzy_walker.controllers import ABLATION, BASELINES, CONVENTIONAL, DEFAULT, DEFAULT_ABDUCTION_WINDOW, VARIANTS, fuzzy
 from fuzzy_walker.recording import Recorder
 from fuzzy_walker.runfolder import RecordingFailed, new_run_folder, write_atomic
 from fuzzy_walker.sim import model
@@ -98,7 +99,7 @@ class Protocol:
             log("trial: user %d: Experiment 1 cannot be analysed: %s" % (u, e))
             self.incomplete.append("user %d: no Experiment-1 analysis, so no Experiment 2 (%s)" % (u, e))
             return
-        for v in self.args.variants:
+        for v in fuzzy(self.args.variants):
             rule, source = VARIANTS[v].rule, VARIANTS[v].source
             try:
                 self.profiles[(u, v)] = calibration.profile_from(self.exp1[u], rule, source)
@@ -110,13 +111,19 @@ class Protocol:
             path = os.path.join(self.out, "thresholds", "user%d_%s.yaml" % (u, v))
             write_atomic(path, calibration.profile_yaml(self.profiles[(u, v)], os.path.basename(self.bags["CC"][u]), rule))
             log("trial: user %d %s thresholds -> %s" % (u, v, path))
+            for n in self.profiles[(u, v)].get("notes", []):
+                log("trial: user %d %s: %s" % (u, v, n))
 
     def experiment2(self, u, v):
-        """User u's block with variant v and its thresholds, from the calibration (no rules or learnt offset of
-        an earlier variant carried over)."""
-        walker_client.reconfigure(VARIANTS[v].params(self.profiles[(u, v)]))
-        walker_client.reset_adaptation()
-        walker_client.reconfigure({"window": VARIANTS[v].window}, node="abduction_estimator")
+        """User u's block with controller v: a baseline (no calibration), or a fuzzy variant with its thresholds
+        from the calibration (no rules or learnt offset of an earlier variant carried over)."""
+        if v in BASELINES:
+            walker_client.reconfigure(dict(BASELINES[v], turn_time_constant=0.0))
+            walker_client.reconfigure({"window": DEFAULT_ABDUCTION_WINDOW}, node="abduction_estimator")
+        else:
+            walker_client.reconfigure(VARIANTS[v].params(self.profiles[(u, v)]))
+            walker_client.reset_adaptation()
+            walker_client.reconfigure({"window": VARIANTS[v].window}, node="abduction_estimator")
         self.block(u, v)
 
     def run(self):
@@ -125,7 +132,7 @@ class Protocol:
             self.experiment1(u)
         for u in self.args.users:
             for v in self.args.variants:
-                if (u, v) in self.profiles:
+                if v in BASELINES or (u, v) in self.profiles:
                     self.experiment2(u, v)
         wall = time.monotonic() - wall_start
         g = self.world.clock.graph
@@ -149,7 +156,7 @@ def run(args):
         if not graph.wait_master():
             log("trial: no ROS master came up; see %s" % os.path.join(logs, "roslaunch.log"))
         else:
-            world = SimWorld(args.seed, args.speed, args.posture_drift)
+            world = SimWorld(args.seed, args.speed, args.posture_drift, args.grip_offset, args.max_wrist)
             log("trial: waiting for the graph (F/T driver, base, controllers) on the simulated clock")
             if world.wait_ready():
                 Protocol(args, out, world).run()
@@ -217,11 +224,16 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--seeds", default=None,
                     help="comma-separated seeds: one run each, then the tables over them (seeds.md)")
-    ap.add_argument("--variants", default="PC-paper,PC-improved",
-                    help="fuzzy controllers of Experiment 2, comma-separated: %s; 'ablation' for all of them" % (
-                        ", ".join(VARIANTS)))
+    ap.add_argument("--variants", default=DEFAULT,
+                    help="controllers of Experiment 2 beside CC, comma-separated: %s; 'ablation' for all of them "
+                         "(default %s)" % (", ".join(list(BASELINES) + list(VARIANTS)), DEFAULT))
     ap.add_argument("--posture-drift", type=float, default=0.0,
                     help="drift of every virtual user's posture after calibration [deg/min] (default 0: none)")
+    ap.add_argument("--grip-offset", type=float, default=0.0,
+                    help="scenario: every virtual user's hand pushes this far [m] further out than the configured "
+                         "grip point, in both experiments (default 0: at it)")
+    ap.add_argument("--max-wrist", type=float, default=None,
+                    help="scenario: every virtual user's wrist strength [N m] instead of virtual_users.yaml's")
     ap.add_argument("--out-root", default=os.path.join(os.getcwd(), "fuzzy_walker_trials"))
     ap.add_argument("--rviz", action="store_true", help="show the graph in rviz (also rviz:=true)")
     argv = ["--rviz" if a == "rviz:=true" else a for a in sys.argv[1:] if a != "rviz:=false"]
@@ -237,8 +249,13 @@ def main():
     args.variants = [v.strip() for v in args.variants.split(",") if v.strip()]
     if not (math.isfinite(args.posture_drift) and abs(args.posture_drift) <= 5.0):
         ap.error("--posture-drift is in [-5, 5] deg/min")
-    if not args.variants or any(v not in VARIANTS for v in args.variants) or len(set(args.variants)) < len(args.variants):
-        ap.error("--variants are one or more of %s" % ", ".join(VARIANTS))
+    if not (math.isfinite(args.grip_offset) and abs(args.grip_offset) <= 0.2):
+        ap.error("--grip-offset is in [-0.2, 0.2] m")
+    if args.max_wrist is not None and not (math.isfinite(args.max_wrist) and 0.0 <= args.max_wrist <= 20.0):
+        ap.error("--max-wrist is in [0, 20] N m")
+    known = list(BASELINES) + list(VARIANTS)
+    if not args.variants or any(v not in known for v in args.variants) or len(set(args.variants)) < len(args.variants):
+        ap.error("--variants are one or more of %s" % ", ".join(known))
     if any(u not in (1, 2, 3, 4, 5) for u in args.users) or any(t not in model.TASKS for t in args.tasks):
         ap.error("--users are 1-5 and --tasks are S, SL, SR")
     args.reps = args.reps if args.reps is not None else (5 if args.full else 1)

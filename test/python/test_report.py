@@ -100,9 +100,14 @@ def test_seeds_aggregate_to_mean_and_sd():
 
 
 def test_every_variant_has_a_place_and_a_colour():
-    for v in ["CC"] + list(controllers.VARIANTS):
+    for v in ["CC"] + list(controllers.BASELINES) + list(controllers.VARIANTS):
         assert v in controllers.ORDER and v in COLOURS, v
-    assert set(controllers.ABLATION.split(",")) <= set(controllers.VARIANTS)
+    names = set(controllers.BASELINES) | set(controllers.VARIANTS)
+    assert set(controllers.ABLATION.split(",")) <= names and set(controllers.DEFAULT.split(",")) <= names
+    # CC-grip is CC on the grip torque and nothing else; it is in the main job's comparison and the ablation
+    assert controllers.BASELINES["CC-grip"] == dict(controllers.CONVENTIONAL, torque_source="grip")
+    assert "CC-grip" in controllers.DEFAULT.split(",") and "CC-grip" in controllers.ABLATION.split(",")
+    assert controllers.fuzzy(["CC-grip", "PC-paper"]) == ["PC-paper"]
     # the ablation has each change on its own and all together, against the paper's law
     paper = controllers.VARIANTS["PC-paper"]
     assert paper == controllers.Variant("paper", "sensor", False, controllers.DEFAULT_ABDUCTION_WINDOW, 0.0)

@@ -183,3 +183,64 @@ def test_left_arm_skeleton_abducts_the_left_arm_outwards(angle):
     assert abduction_of(j, "right") == pytest.approx(abduction_of(body18(angle), "left"))
     with pytest.raises(ValueError):
         body18(angle, side="both")
+
+
+def _fingerprint(**kw):
+    """Sums of wrist torque, handle torque and abduction over 20 s of SL for users 1 and 5 under CC and PC."""
+    out = []
+    for uid in (1, 5):
+        for ctrl in ("CC", "PC"):
+            u = model.VirtualUser(CFG["users"][uid], CFG["common"], CFG["handle_offset"], "SL", ctrl, 7, **kw)
+            s = [0.0, 0.0, 0.0]
+            for k in range(2000):
+                t = k * 0.01
+                o = u.step(t, (0.3 * t, 0.02 * math.sin(t), 0.05 * math.sin(0.5 * t)), 0.01)
+                s[0] += o["wrist_torque"]
+                s[1] += o["handle_torque"]
+                s[2] += o["abduction_deg"]
+            out.append(s)
+    return out
+
+
+# the model before the scenarios (grip offset, the lever the controller reads, the wrist's strength) were added
+BEFORE_SCENARIOS = [[752.3789258300774, 8497.309594293456, 40887.23037874296],
+                    [4975.41706450926, 12720.34773297262, 40887.23037874296],
+                    [4238.3109843171615, 8341.968278801485, 63433.459339996894],
+                    [4975.41706450926, 9079.074358993577, 63433.459339996894]]
+
+
+def test_the_scenarios_change_nothing_when_off():
+    for fp in (_fingerprint(), _fingerprint(grip_offset=0.0, read_lever=None, max_wrist=None)):
+        assert np.allclose(fp, BEFORE_SCENARIOS, rtol=1e-9, atol=0.0)
+    assert not np.allclose(_fingerprint(grip_offset=0.03), BEFORE_SCENARIOS, rtol=1e-6)
+
+
+def _straight(ctrl="CC", **kw):
+    u = model.VirtualUser(CFG["users"][1], CFG["common"], CFG["handle_offset"], "S", ctrl, 1, **kw)
+    rows = [u.step(k * 0.01, (0.3 * k * 0.01, 0.0, 0.0), 0.01) for k in range(1500)]
+    return rows[300:]  # after the ramp
+
+
+def test_grip_offset_lengthens_the_push_lever_and_the_cc_grip_user_counters_only_the_residue():
+    e = 0.04
+    d = CFG["handle_offset"]
+    for o in _straight(grip_offset=e):
+        assert o["unintended_torque"] == pytest.approx((d + e) * o["push_force"])
+    # under CC the learnt feed-forward counters all of the lever the sensor's torque holds
+    cc = _straight(grip_offset=e)
+    assert np.mean([o["wrist_torque"] for o in cc]) == pytest.approx(-np.mean([o["unintended_torque"] for o in cc]),
+                                                                    rel=0.1)
+    # under CC-grip (the grip torque at the configured point d) only the residue e F is there to counter
+    grip = _straight(grip_offset=e, read_lever=e)
+    push = np.mean([o["push_force"] for o in grip])
+    assert np.mean([o["wrist_torque"] for o in grip]) == pytest.approx(-e * push, abs=0.15)
+    exact = _straight(read_lever=0.0)  # the hand at the configured point: nothing to counter
+    assert abs(np.mean([o["wrist_torque"] for o in exact])) < 0.15
+
+
+def test_a_weaker_wrist_is_clipped_at_its_strength():
+    rows = _straight(max_wrist=1.0)
+    assert max(abs(o["wrist_torque"]) for o in rows) <= 1.0
+    assert min(o["wrist_torque"] for o in rows) == pytest.approx(-1.0)  # user 1 needs ~4 N m to counter the push
+    with pytest.raises(ValueError):
+        _straight(max_wrist=float("nan"))

@@ -114,7 +114,7 @@ def test_trial_runs_both_experiments_and_prints_the_tables(run):
     rc, out, d = run
     assert rc == 0, out[-4000:]
     for needle in ("Table I.", "Table II.", "Table III.", "Terms.", "Targets", "come from a simulation",
-                   "exp2 user 5 SR rep 1 PC-paper", "exp2 user 5 SR rep 1 PC-improved"):
+                   "exp2 user 5 SR rep 1 CC-grip", "exp2 user 5 SR rep 1 PC-paper", "exp2 user 5 SR rep 1 PC-improved"):
         assert needle in out
     report = open(os.path.join(d, "report.md")).read()
     assert "Table III." in report
@@ -143,8 +143,8 @@ def test_trial_thresholds_follow_the_virtual_users_table_one(run):
 def test_trial_bags_hold_the_real_interfaces(run):
     import rosbag
     rc, out, d = run
-    for name, law in (("exp1_user5", "admittance"), ("exp2_user5_PC-paper", "fuzzy"),
-                      ("exp2_user5_PC-improved", "fuzzy")):
+    for name, law in (("exp1_user5", "admittance"), ("exp2_user5_CC-grip", "admittance"),
+                      ("exp2_user5_PC-paper", "fuzzy"), ("exp2_user5_PC-improved", "fuzzy")):
         with rosbag.Bag(os.path.join(d, "bags", "%s.bag" % name)) as bag:
             info = bag.get_type_and_topic_info().topics
             for t in TOPICS:
@@ -153,8 +153,11 @@ def test_trial_bags_hold_the_real_interfaces(run):
             # virtual user (100 Hz of simulated time)
             ratio = info["/ft/handle"].message_count / info["/cmd/safe"].message_count
             assert HANDLE_PER_COMMAND[0] < ratio < HANDLE_PER_COMMAND[1], ratio
-            laws = {m.controller for _, m, _ in bag.read_messages(["/controller/state"])}
-            assert law in laws
+            states = [m for _, m, _ in bag.read_messages(["/controller/state"])]
+            assert law in {m.controller for m in states}
+            if name == "exp2_user5_CC-grip":  # the admittance law on the grip torque
+                sources = [m.torque_source for m in states if m.controller == "admittance"]
+                assert sources.count("grip") > 0.95 * len(sources), set(sources)
             cmds = [m.twist for _, m, _ in bag.read_messages(["/cmd/safe"])]
             assert all(math.isfinite(c.linear.x) and math.isfinite(c.angular.z) for c in cmds)
             assert max(c.linear.x for c in cmds) > 0.1
@@ -171,7 +174,9 @@ def test_trial_fuzzy_controller_lowers_wrist_torque_for_user_five(run):
         for direction in ("S", "R"):
             assert t3["%s-%s" % (direction, v)]["abs"] < t3["%s-CC" % direction]["abs"], (v, t3)
     assert s["not_completed"] == []
-    assert s["lowers_S_and_R_for_every_user"] == {"PC-paper": True, "PC-improved": True}
+    assert s["lowers_S_and_R_for_every_user"] == {"CC-grip": True, "PC-paper": True, "PC-improved": True}
+    # CC-grip: the same admittance law on the grip torque, so the push's lever arm no longer needs countering
+    assert t3["S-CC-grip"]["abs"] < 0.5 * t3["S-CC"]["abs"], t3
     assert {r["target"] for r in s["targets"]["PC-improved"]} >= {"every trial completes", "S yaw-rate sd below CC's"}
 
 

@@ -111,16 +111,31 @@ class VirtualUser:
     The shoulder follows the same intent under both controllers (Experiment 1 measures exactly that).
     """
 
-    def __init__(self, params, common, handle_offset, task, controller, seed, posture_offset=0.0, posture_drift=0.0):
+    def __init__(self, params, common, handle_offset, task, controller, seed, posture_offset=0.0, posture_drift=0.0,
+                 grip_offset=0.0, read_lever=None, max_wrist=None):
         """posture_offset [deg] and posture_drift [deg/s]: the optional drift of the user's posture after
         calibration (off by default): every abduction mean of Table I moves by posture_offset at the trial's start,
-        and on by posture_drift per second of it (the trial runner carries it over a session's trials)."""
+        and on by posture_drift per second of it (the trial runner carries it over a session's trials).
+        The scenarios' additions, each off by default (then the user is exactly as before):
+        - grip_offset [m]: the hand pushes this much further out from the sensor's axis than the configured grip
+          point (handle_offset), so the push's lever arm is handle_offset + grip_offset;
+        - read_lever [m]: the lever arm of the push in the torque the controller in force reads, which the CC
+          user's learnt feed-forward counters: None is the hand's own (the sensor's torque, CC); under the
+          admittance law on the grip torque (CC-grip) it is the residue of a mis-set grip point, grip_offset;
+        - max_wrist [N m]: a weaker (or stronger) wrist than common's max_wrist."""
         if controller not in CONTROLLERS:
             raise ValueError("controller must be CC or PC (got %r)" % (controller,))
+        if not (math.isfinite(grip_offset) and (read_lever is None or math.isfinite(read_lever))):
+            raise ValueError("grip_offset and read_lever are finite [m]")
+        if max_wrist is not None and not (math.isfinite(max_wrist) and max_wrist >= 0.0):
+            raise ValueError("max_wrist is a finite torque >= 0 [N m] (got %r)" % (max_wrist,))
         self.p = dict(common)
+        if max_wrist is not None:
+            self.p["max_wrist"] = float(max_wrist)
         self.angle = {k: (float(v[0]), float(v[1])) for k, v in params["angle"].items()}
         self.push = float(params["push_force"])
-        self.d = float(handle_offset)
+        self.d = float(handle_offset) + float(grip_offset)  # [m] the push's real lever arm
+        self.read_lever = self.d if read_lever is None else float(read_lever)
         self.course = Course(task)
         self.controller = controller
         self.rng = np.random.default_rng(seed)
@@ -214,7 +229,7 @@ class VirtualUser:
         self.correction += dt * (gain * error - self.correction / leak)
         feedforward = 0.0
         if self.controller == "CC":
-            feedforward = -tau_u * envelope + self.p["torque_gain"] * w_desired
+            feedforward = -unintended_torque(push, self.read_lever) * envelope + self.p["torque_gain"] * w_desired
         proportional = self.p["correction_proportional"] * error if wrist_active else 0.0
         wrist = feedforward + proportional + self.correction + self.p["wrist_noise"] * self.rng.standard_normal()
         wrist = float(np.clip(wrist, -self.p["max_wrist"], self.p["max_wrist"]))

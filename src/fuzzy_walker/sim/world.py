@@ -23,9 +23,11 @@ ARM_TIMEOUT = 30.0  # [s, wall] for the walker to arm before a trial
 
 
 class SimWorld:
-    def __init__(self, seed, speed, posture_drift=0.0):
+    def __init__(self, seed, speed, posture_drift=0.0, grip_offset=0.0, max_wrist=None):
         """seed: the run's (each trial's user and camera noise derive from it); speed: simulated seconds per
-        wall second; posture_drift [deg/min]: each user's posture drift after calibration (Experiment 2)."""
+        wall second; posture_drift [deg/min]: each user's posture drift after calibration (Experiment 2);
+        grip_offset [m] and max_wrist [N m]: the grip-offset and weaker-wrist scenarios (model.VirtualUser),
+        in both experiments; 0 and None leave the virtual users as configured."""
         import rospy
         import tf2_ros
         from geometry_msgs.msg import Pose2D, WrenchStamped
@@ -37,6 +39,7 @@ class SimWorld:
         warnings.filterwarnings("ignore", message="The publisher should be created with an explicit keyword",
                                 category=SyntaxWarning)  # queue_size=None is meant: see sim.clock
         self.rospy, self.seed, self.posture_drift = rospy, seed, posture_drift
+        self.grip_offset, self.max_wrist = grip_offset, max_wrist
         self.WrenchStamped, self.SimUser = WrenchStamped, SimUser
         rospy.init_node("trial_runner", disable_signals=True)
         # the virtual user and camera are synthetic sources: they never drive a real base
@@ -99,10 +102,10 @@ class SimWorld:
             self.advance()
             self.publish_wrench(0.0, 0.0)
 
-    def publish_wrench(self, push, torque, load=0.0):
-        """The wrench on the sensor of a right hand at the grip (0, -d, 0) pushing forward, leaning down with
-        `load` and twisting: the push's lever arm is already in `torque` (model.unintended_torque); the lean's
-        gives the roll torque r x F."""
+    def publish_wrench(self, push, torque, load=0.0, lever=None):
+        """The wrench on the sensor of a right hand at (0, -lever, 0) (default: the grip point, handle_offset)
+        pushing forward, leaning down with `load` and twisting: the push's lever arm is already in `torque`
+        (model.unintended_torque); the lean's gives the roll torque r x F."""
         if not self.guard.allowed():
             return
         m = self.WrenchStamped()
@@ -110,7 +113,7 @@ class SimWorld:
         w = m.wrench
         w.force.x = push
         w.force.z = -load
-        w.torque.x = self.cfg["handle_offset"] * load  # (0, -d, 0) x (0, 0, -load)
+        w.torque.x = (self.cfg["handle_offset"] if lever is None else lever) * load  # (0, -d, 0) x (0, 0, -load)
         w.torque.z = torque
         self.wrench_pub.publish(m)
 
@@ -196,13 +199,18 @@ class SimWorld:
             raise RuntimeError("the walker was not armed within %.0f s for user %d's %s: the experimenter arms it "
                                "before each trial (safety/arm)" % (ARM_TIMEOUT, user_id, task))
         seed = self.seed * 100000 + user_id * 1000 + model.TASKS.index(task) * 100 + rep
-        # every fuzzy variant meets the same virtual user: one told the walker reads the shoulder (PC)
-        behaviour = "CC" if ctrl == "CC" else "PC"
+        # every fuzzy variant meets the same virtual user: one told the walker reads the shoulder (PC); under a
+        # torque-only baseline the wrist steers as under CC, its feed-forward countering the push's lever arm in
+        # the torque that law reads: on the grip torque only what a mis-set grip point leaves (grip_offset)
+        from fuzzy_walker.controllers import BASELINES
+        behaviour = "CC" if ctrl == "CC" or ctrl in BASELINES else "PC"
+        read_lever = self.grip_offset if BASELINES.get(ctrl, {}).get("torque_source") == "grip" else None
         # the optional posture drift runs from the block's start, after the calibration (Experiment 2 only)
         drift = self.posture_drift / 60.0 if ctrl != "CC" else 0.0  # [deg/s]
         offset = drift * (self.t - self.block_start) if drift else 0.0
         user = model.VirtualUser(ucfg, self.cfg["common"], self.cfg["handle_offset"], task, behaviour, seed,
-                                 posture_offset=offset, posture_drift=drift)
+                                 posture_offset=offset, posture_drift=drift, grip_offset=self.grip_offset,
+                                 read_lever=read_lever, max_wrist=self.max_wrist)
         self.camera.rng = np.random.default_rng(seed + 7)
         x0, y0, yaw0 = self.pose
         c, s = math.cos(yaw0), math.sin(yaw0)
@@ -217,7 +225,7 @@ class SimWorld:
             dx, dy = x - x0, y - y0
             pose_c = (c * dx + s * dy, -s * dx + c * dy, model.wrap(yaw - yaw0))
             o = user.step(self.t, pose_c, DT)
-            self.publish_wrench(o["push_force"], o["handle_torque"], o["vertical_load"])
+            self.publish_wrench(o["push_force"], o["handle_torque"], o["vertical_load"], user.d)
             self.camera_step(o["abduction_deg"])
             if step % 2 == 0:  # 50 Hz, the paper's recording rate
                 m = self.SimUser()
