@@ -42,5 +42,8 @@
   <arg name="base_interface" value="inproc"/>
   <arg name="sim_clock" value="true"/>
   <include file="$(find fuzzy_walker)/launch/walker.launch" pass_all_args="true"/>
-  <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager"/>
+  <!-- one true pose per clock step (10 ms): the runner waits for it before the user's next step -->
+  <node pkg="nodelet" type="nodelet" name="sim_base" args="load fuzzy_walker/SimRangerBase walker_manager">
+    <param name="pose_rate" value="100"/>
+  </node>
 </launch>

@@ -137,8 +137,9 @@ class Protocol:
         wall = time.monotonic() - wall_start
         g = self.world.clock.graph
         log("trial: %.0f s simulated in %.0f s wall (%.1fx real time); the clock waited for the graph at %d ticks, "
-            "%.1f s wall in all, and ran on without it %d time(s)" % (
-                self.world.sim_time_total, wall, self.world.sim_time_total / max(1e-9, wall), g.ticks, g.wall, g.lost))
+            "%.1f s wall in all, and ran on without it %d time(s); handovers given up %d, poses late %d" % (
+                self.world.sim_time_total, wall, self.world.sim_time_total / max(1e-9, wall), g.ticks, g.wall, g.lost,
+                g.missed, self.world.pose_late))
         text = report.write_trial_report(self.out, self.args, self.exp1, self.bags, self.raw, self.incomplete,
                                          self.incomplete_by)
         print(text, flush=True)

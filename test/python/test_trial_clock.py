@@ -51,6 +51,30 @@ def test_a_stream_that_stays_behind_is_given_up_until_it_catches_up():
     assert g.hold(11.5) and g.ticks == 2 and not g.behind
 
 
+def test_the_clock_moves_only_once_each_wrench_sent_came_back_as_a_record():
+    g = clock.GraphFollower(lag=LAG, wait=WAIT, handover_wait=WAIT)
+    g.sent()  # before the stream runs: nothing to hand over
+    assert g.sent_count == 0 and not g.handover()
+    g.seen_record()  # the records come
+    g.sent()
+    g.sent()
+    threading.Timer(STALL, lambda: (g.seen_record(), g.seen_record())).start()
+    t0 = time.monotonic()
+    assert g.handover()  # waited for both
+    assert STALL - TIMER_EARLY <= time.monotonic() - t0 < LOADED and g.missed == 0
+    t0 = time.monotonic()
+    assert not g.handover() and time.monotonic() - t0 < NO_WAIT  # nothing outstanding
+    # a record lost on the way: given up after the handover wait, counted, and counting starts afresh
+    g.handover_wait = STALL
+    g.sent()
+    t0 = time.monotonic()
+    assert g.handover()
+    assert STALL <= time.monotonic() - t0 < STALL + LOADED and g.missed == 1
+    g.sent()
+    g.seen_record()
+    assert not g.handover() and g.missed == 1
+
+
 def test_the_stamp_is_read_from_a_serialised_handle_message():
     import io
     import rospy

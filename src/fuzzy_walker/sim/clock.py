@@ -7,6 +7,14 @@ thread) then slows the simulation instead of making the supervisor see a stale h
 sensor does not wait for the clock, would not see. GRAPH_LAG is well below the freshness limits sim_trial.launch
 sets (0.1 s at speed 1). A handle stream that stays behind for GRAPH_WAIT is a fault of the graph, not load: the
 clock then runs on, without waiting, until the stream catches up again, so the graph's own reaction shows.
+
+It also hands each step over: the runner publishes the wrench of the coming step before the clock moves to it
+(sent()), and the clock moves only once the F/T driver has passed every wrench so far on as a record (ft/raw,
+which the driver publishes for every record after the handle stage has taken it; counted, not deserialised),
+for up to HANDOVER_WAIT [s, wall]. So the controllers' timers of that step read that step's handle sample
+whatever the host's load, instead of the one before it or after it as the race between the runner and the
+graph fell (a result that moved with the load). A record lost on the way (the stream's own loss, the sensor
+not streaming) is given up on after that wait and counted (`missed`).
 """
 import struct
 import time
@@ -15,6 +23,7 @@ DT = 0.01  # [s] simulated-clock step: 100 Hz ticks drive the 50 Hz timers of th
 GRAPH_LAG = 0.05  # [s, simulated]
 GRAPH_WAIT = 1.0  # [s, wall]
 CATCH_UP_LIMIT = 0.5  # [s, wall] behind the pace: the clock gives up catching up and runs as fast as it can
+HANDOVER_WAIT = 0.1  # [s, wall] for the F/T driver to pass the runner's wrenches on as records
 
 
 def log(msg):
@@ -34,12 +43,43 @@ class GraphFollower:
     """Holds the simulated clock for the graph (see GRAPH_LAG). `stamp` [s, simulated] is the newest handle
     sample the graph has published; ticks, wall [s] and lost count the waits, their total and the give-ups."""
 
-    def __init__(self, lag=None, wait=None):
+    def __init__(self, lag=None, wait=None, handover_wait=None):
         self.lag = GRAPH_LAG if lag is None else lag
         self.wait = GRAPH_WAIT if wait is None else wait
+        self.handover_wait = HANDOVER_WAIT if handover_wait is None else handover_wait
         self.stamp = None
         self.behind = False  # the handle stream stayed behind for `wait`: the clock runs on until it catches up
         self.ticks, self.wall, self.lost = 0, 0.0, 0
+        self.sent_count, self.seen = 0, 0  # wrenches published once the records came, records seen since
+        self.records = False  # the driver passes records on (ft/raw)
+        self.missed = 0  # handovers given up on (a sample lost on the way)
+
+    def sent(self):
+        """The runner published a wrench (for the coming step)."""
+        if self.records:
+            self.sent_count += 1
+
+    def seen_record(self):
+        """The F/T driver passed a record on (ft/raw)."""
+        if self.records:
+            self.seen += 1
+        self.records = True
+
+    def handover(self):
+        """Before the clock moves: wait until every wrench sent has come back as a record, up to
+        handover_wait [s, wall]; then (a lost record) start counting afresh. True when it waited."""
+        if self.seen >= self.sent_count or self.behind:
+            self.seen = self.sent_count
+            return False
+        wall0 = time.monotonic()
+        while self.seen < self.sent_count:
+            if time.monotonic() - wall0 > self.handover_wait:
+                self.missed += 1
+                break
+            time.sleep(0.0002)
+        self.seen = self.sent_count
+        self.wall += time.monotonic() - wall0
+        return True
 
     def hold(self, t):
         """Before the clock moves on from t [s, simulated]: wait while the graph is more than `lag` behind, up to
@@ -81,6 +121,8 @@ class SimClock:
         self.graph = GraphFollower()
         # ft/handle at its 100 Hz as raw bytes: the header's stamp is all the clock needs (no deserialising)
         rospy.Subscriber("ft/handle", rospy.AnyMsg, self._handle_stamp, queue_size=1, tcp_nodelay=True)
+        # ft/raw only counted (the handover); subscribing makes the driver publish it for every record
+        rospy.Subscriber("ft/raw", rospy.AnyMsg, lambda _: self.graph.seen_record(), queue_size=100, tcp_nodelay=True)
         self.t = start
         self.sync_wall, self.sync_sim = time.monotonic(), self.t
 
@@ -90,7 +132,9 @@ class SimClock:
             self.graph.stamp = stamp
 
     def tick(self):
-        """Wait for the graph if it is behind, advance by DT, publish, and keep to the pace."""
+        """Wait for the graph if it is behind or has not taken the step's wrench yet, advance by DT, publish, and
+        keep to the pace."""
+        self.graph.handover()  # short: within the pace (a long wait is hold's, which restarts it)
         if self.graph.hold(self.t):
             self.sync_wall, self.sync_sim = time.monotonic(), self.t  # the pace restarts here: no rush to make up the wait
         self.t += DT

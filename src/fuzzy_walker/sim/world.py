@@ -20,6 +20,7 @@ from fuzzy_walker.sim.skeleton import body18, in_frame, skeleton_message
 CAMERA_FRAME = "zed2i_left_camera_frame"  # the frame the camera path publishes skeletons in (walker.urdf)
 READY_TIMEOUT = 90.0  # [s, wall] for the graph to report healthy inputs and base
 ARM_TIMEOUT = 30.0  # [s, wall] for the walker to arm before a trial
+POSE_WAIT = 0.25  # [s, wall] for the simulated base's pose of a clock step
 
 
 class SimWorld:
@@ -53,7 +54,8 @@ class SimWorld:
         self.odom = None
         self.flags = {}
         self.safety = None
-        rospy.Subscriber("sim/base_pose", Pose2D, lambda m: setattr(self, "pose", (m.x, m.y, m.theta)))
+        self.pose_count = 0  # sim/base_pose messages so far: one per clock step (sim_trial.launch pose_rate)
+        rospy.Subscriber("sim/base_pose", Pose2D, self._pose, tcp_nodelay=True)
         rospy.Subscriber("base/odom", Odometry, lambda m: setattr(self, "odom", (m.twist.twist.linear.x, m.twist.twist.angular.z)))
         rospy.Subscriber("ft/healthy", Bool, lambda m: self.flags.__setitem__("ft", m.data))
         rospy.Subscriber("base/healthy", Bool, lambda m: self.flags.__setitem__("base", m.data))
@@ -70,12 +72,19 @@ class SimWorld:
         self.body = None
         self.camera = SimCamera(np.random.default_rng(seed))
         self.sim_time_total = 0.0
+        self.pose_late = 0  # clock steps whose pose did not come within POSE_WAIT
         self.block_start = 0.0  # [s, simulated] when the current block of trials began (posture drift)
 
     @property
     def t(self):
         """The simulated time [s]."""
         return self.clock.t
+
+    @property
+    def t_next(self):
+        """The simulated time [s] of the coming step: what the user and the camera do for it is published before
+        the clock moves there (sim.clock's handover), so the graph's timers of that step find it."""
+        return self.clock.t + DT
 
     def meet(self, user_id):
         """The virtual user user_id (config/sim/virtual_users.yaml) stands behind the walker from now on."""
@@ -84,23 +93,39 @@ class SimWorld:
         self.standing_angle = ucfg["angle"]["S"][0]
         return ucfg
 
+    def _pose(self, m):
+        self.pose = (m.x, m.y, m.theta)
+        self.pose_count += 1
+
     # ---------------------------------------------------------------- clock and I/O
     def advance(self):
         self.guard.check()
         self.clock.tick()
 
+    def wait_pose(self, count, limit=POSE_WAIT):
+        """After a clock step: wait until the base has published a pose since `count` (its physics has run that
+        step), up to `limit` [s, wall], so the user steps on the step's pose and not, as the host's load
+        decides, on the one before. False when none came (then the newest there is)."""
+        wall0 = time.monotonic()
+        while self.pose_count <= count:
+            if time.monotonic() - wall0 > limit:
+                self.pose_late += 1
+                return False
+            time.sleep(0.0002)
+        return True
+
     def stand(self):
         """One tick with the user standing behind the walker, hands off: the sensor samples an empty handle."""
-        self.advance()
         self.publish_wrench(0.0, 0.0)
         self.camera_step(self.standing_angle)
+        self.advance()
 
     def let_go(self, seconds):
         """The clock runs on for `seconds` [simulated] with nothing on the handle and the camera not stepped (a
         bag's last messages reach its recorder meanwhile)."""
         for _ in range(int(seconds / DT)):
-            self.advance()
             self.publish_wrench(0.0, 0.0)
+            self.advance()
 
     def publish_wrench(self, push, torque, load=0.0, lever=None):
         """The wrench on the sensor of a right hand at (0, -lever, 0) (default: the grip point, handle_offset)
@@ -109,18 +134,21 @@ class SimWorld:
         if not self.guard.allowed():
             return
         m = self.WrenchStamped()
-        m.header.stamp = self.rospy.Time.from_sec(self.t)  # when it was on the handle: the sensor samples it then
+        m.header.stamp = self.rospy.Time.from_sec(self.t_next)  # when it is on the handle: the sensor samples it then
         w = m.wrench
         w.force.x = push
         w.force.z = -load
         w.torque.x = (self.cfg["handle_offset"] if lever is None else lever) * load  # (0, -d, 0) x (0, 0, -load)
         w.torque.z = torque
         self.wrench_pub.publish(m)
+        self.clock.graph.sent()
 
     def camera_step(self, angle):
-        if self.camera.due(self.t):
-            self.camera.capture(self.t, body18(angle, self.body))
-        for stamp, joints in self.camera.ready(self.t):
+        """The camera at the coming step (t_next): a capture when one is due, and the frames ready by then."""
+        t = self.t_next
+        if self.camera.due(t):
+            self.camera.capture(t, body18(angle, self.body))
+        for stamp, joints in self.camera.ready(t):
             self.publish_skeleton(stamp, joints)
 
     def publish_skeleton(self, stamp, joints):
@@ -219,17 +247,18 @@ class SimWorld:
         still, step, o = 0.0, 0, None
         completed, disarmed = False, ""
         while self.t - start < limit:
-            self.advance()
+            # the user's step for the coming clock step, on the newest pose, published before the clock moves
             step += 1
             x, y, yaw = self.pose
             dx, dy = x - x0, y - y0
             pose_c = (c * dx + s * dy, -s * dx + c * dy, model.wrap(yaw - yaw0))
-            o = user.step(self.t, pose_c, DT)
+            t1 = self.t_next
+            o = user.step(t1, pose_c, DT)
             self.publish_wrench(o["push_force"], o["handle_torque"], o["vertical_load"], user.d)
             self.camera_step(o["abduction_deg"])
             if step % 2 == 0:  # 50 Hz, the paper's recording rate
                 m = self.SimUser()
-                m.header.stamp = self.rospy.Time.from_sec(self.t)
+                m.header.stamp = self.rospy.Time.from_sec(t1)
                 m.user, m.task, m.repetition, m.controller, m.phase = user_id, task, rep, ctrl, o["phase"]
                 m.push_force, m.wrist_torque = o["push_force"], o["wrist_torque"]
                 m.vertical_load = o["vertical_load"]
@@ -238,6 +267,9 @@ class SimWorld:
                 m.progress, m.path_error = o["progress"], o["path_error"]
                 m.x, m.y, m.yaw, m.released = pose_c[0], pose_c[1], pose_c[2], o["released"]
                 self.user_pub.publish(m)
+            count = self.pose_count
+            self.advance()
+            self.wait_pose(count)
             if not disarmed and self.safety is not None and not self.safety.armed:
                 disarmed = self.safety.latched or self.safety.reason  # the walker stopped for good: say why
                 log("trial: user %d %s rep %d %s: disarmed at %.1f m: %s" % (user_id, task, rep, ctrl, o["progress"],
