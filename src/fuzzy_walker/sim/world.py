@@ -20,7 +20,7 @@ from fuzzy_walker.sim.skeleton import body18, in_frame, skeleton_message
 CAMERA_FRAME = "zed2i_left_camera_frame"  # the frame the camera path publishes skeletons in (walker.urdf)
 READY_TIMEOUT = 90.0  # [s, wall] for the graph to report healthy inputs and base
 ARM_TIMEOUT = 30.0  # [s, wall] for the walker to arm before a trial
-POSE_WAIT = 0.25  # [s, wall] for the simulated base's pose of a clock step
+POSE_WAIT = 0.05  # [s, wall] for the simulated base's pose of a clock step
 
 
 class SimWorld:
