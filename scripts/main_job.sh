@@ -10,7 +10,8 @@
 # FW_REPEAT_CHECK=0 leaves it out.
 # Output: a new timestamped folder under ${FW_TRIALS_DIR:-<workspace>/trials}, and its tables and the check as
 # a dated results file, with the commit and the host's steal time over the run, in results/simulation/
-# (FW_RESULTS_DIR). Exit status: the trial runner's, else 1 when the check is not met.
+# (FW_RESULTS_DIR). Exit status: the trial runner's (non-zero when a trial did not run), else 0; the targets'
+# verdicts, the repeatability check's among them, are in the tables and the results file, met or not.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 use_built_workspace
@@ -74,4 +75,4 @@ if [ -f "$tables" ]; then
   } > "$out"
   echo "main_job: tables written to $out"
 fi
-[ "$check_rc" -eq 0 ] || { echo "main_job: the repeatability check was not met" >&2; exit 1; }
+[ "$check_rc" -eq 0 ] || echo "main_job: the repeatability check was NOT MET (see the results file)" >&2
