@@ -2,7 +2,7 @@
 # The main job: the paper's two experiments on a simulated walker through the real stack (scripts/trial):
 # five virtual one-handed users, the three courses, Experiment 1 (conventional controller, rosbags), the
 # analysis and thresholds, Experiment 2 (the fuzzy controllers), and the report with Tables I-III.
-# Three seeds by default (one run each, then seeds.md with mean +- sd over them, about 15 minutes here);
+# Three seeds by default (one run each, then seeds.md with mean +- sd over them, about 35 minutes on two busy cores, with the repeatability check);
 # --seed N runs one seed. Extra arguments go to the trial runner, e.g. --full (five repetitions per task),
 # --variants ablation or --rviz.
 # Then its repeatability check: one trial set (user 5, the three tasks, CC and PC-improved, seed 1) run twice
