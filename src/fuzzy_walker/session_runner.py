@@ -22,7 +22,8 @@ EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_REFUSED, EXIT_RECORDING, EXIT_GRAPH, EXIT
 DEFAULT_MIN_FREE_MB = 2000  # [MB] no trial starts, and a running one stops, below this much free disk
 DEFAULT_REST_EVERY = 5  # a rest is offered after this many trials of a block (0: only between the blocks)
 END_MARK_DELIVERY = 0.3  # [s, wall] for the end mark to reach the recorder before it stops
-PREFLIGHT_TRIES = 5  # a scripted experimenter asks preflight again this often, PREFLIGHT_PAUSE [s] apart
+PREFLIGHT_TRIES = 15  # a scripted experimenter asks preflight again this often, PREFLIGHT_PAUSE [s] apart: the
+# simulated participant lets go REACTION (2 s simulated) after a stop, up to ~10 s of wall time on a busy host
 PREFLIGHT_PAUSE = 2.0
 # the readiness checklist before the sitting's first trial: every answer must be yes
 CHECKLIST = (("consent", "the participant's consent is recorded"), ("spotter", "a spotter is present"),
