@@ -116,6 +116,18 @@ def export_csv(folder, out):
     return n
 
 
+def order_text(sessions):
+    """What the cohort's orders of the controllers say about an order effect."""
+    orders = [s["manifest"].data.get("order", "paper") for s in sessions]
+    if all(o == "paper" for o in orders):
+        return "The order was fixed in every session (CC before PC): the differences include any order effect."
+    counts = ", ".join("%s %d" % (o, orders.count(o)) for o in ("paper", "cc-pc", "pc-cc") if o in orders)
+    balanced = "paper" not in orders and orders.count("cc-pc") == orders.count("pc-cc")
+    verdict = "Counterbalanced: as many CC-first as PC-first participants." if balanced else \
+        "Not counterbalanced: the differences may include an order effect."
+    return "Orders: %s. %s" % (counts, verdict)
+
+
 def write_cohort_report(folders, out):
     """cohort.md, cohort.json and the CSV export in `out` over the session folders; returns the report's text.
     CohortError when a folder repeats a participant or none has both experiments."""
@@ -154,8 +166,7 @@ def write_cohort_report(folders, out):
         CONTROLLERS[c], mean_sd([v for v in vs if isinstance(v, int)]), sum(isinstance(v, dict) for v in vs))
         for c, vs in ratings.items()) + ".", ""]
     events = sum(len(s["manifest"].data.get("events", [])) for s in sessions)
-    lines += ["Adverse events: %d in all (each session's report lists them)." % events, "",
-              "The order was fixed in every session (CC before PC): the differences include any order effect.", ""]
+    lines += ["Adverse events: %d in all (each session's report lists them)." % events, "", order_text(sessions), ""]
     n_csv = sum(export_csv(f, out) for f in folders)
     lines += ["Time series: %d CSV files under `csv/` (one per recorded topic of each kept trial)." % n_csv, ""]
     text = "\n".join(lines) + "\n"

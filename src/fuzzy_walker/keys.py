@@ -4,8 +4,9 @@ from a file (tests, demonstrations).
 
 choose(prompt, options) returns one of the option keys; text(prompt) a line of text. A stop key (STOP_KEYS, or
 the presenter's stop codes) calls on_stop() before anything else, at every prompt, then counts as `a` where
-abort is an option. A script may also say `wait_idle` (until the walker has moved and come to rest again),
-`wait_moving` (until it moves) or `remote` (the next choice comes from push(), e.g. `session --command e`).
+abort is an option; at a text prompt, where letters and space are text, Esc and the presenter's Esc stop. A
+script may also say `wait_idle` (until the walker has moved and come to rest again), `wait_moving` (until it
+moves) or `remote` (the next choice comes from push(), e.g. `session --command e`).
 """
 import os
 import queue
@@ -117,7 +118,12 @@ class TerminalKeys(_Keys):
         """One key or escape sequence from stdin, or None after `timeout` [s]."""
         if not select.select([sys.stdin], [], [], timeout)[0]:
             return None
-        key = os.read(sys.stdin.fileno(), 1).decode(errors="replace")
+        raw = os.read(sys.stdin.fileno(), 1)
+        if raw and raw[0] >= 0xC0:  # a UTF-8 character's lead byte: its continuation bytes follow at once
+            size = 2 if raw[0] < 0xE0 else 3 if raw[0] < 0xF0 else 4
+            while len(raw) < size and select.select([sys.stdin], [], [], ESC_FOLLOW)[0]:
+                raw += os.read(sys.stdin.fileno(), 1)
+        key = raw.decode(errors="replace")
         if key == "\x1b":
             while select.select([sys.stdin], [], [], ESC_FOLLOW)[0]:
                 key += os.read(sys.stdin.fileno(), 1).decode(errors="replace")
@@ -150,10 +156,41 @@ class TerminalKeys(_Keys):
                 pass
 
     def text(self, prompt):
-        # the prompt on stdout: input()'s own goes to stderr on a terminal, which a lab may redirect
+        """A line typed at the prompt (echoed here, Backspace erases). Esc and the presenter's stop codes stop the
+        walker here too, and the typing goes on; Ctrl-C interrupts as everywhere. The walker is disarmed during
+        every text prompt already: this is the stop key kept where a lab would still press it."""
         sys.stdout.write(prompt + " ")
         sys.stdout.flush()
-        return input().strip()
+        fd = sys.stdin.fileno()
+        old = termios.tcgetattr(fd)
+        typed = []
+        try:
+            tty.setcbreak(fd)  # each key as it comes; ISIG stays, so Ctrl-C is still SIGINT
+            while True:
+                key = self._read(0.2)
+                if key is None:
+                    continue
+                if key in ("\r", "\n"):
+                    sys.stdout.write("\n")
+                    sys.stdout.flush()
+                    return "".join(typed).strip()
+                if key.startswith("\x1b"):  # Esc or an escape sequence: a stop code stops, others are ignored
+                    if is_stop(key):
+                        self.on_stop("key")
+                    continue
+                if key in ("\x7f", "\b"):
+                    if typed:
+                        typed.pop()
+                        sys.stdout.write("\b \b")
+                elif key.isprintable():
+                    typed.append(key)
+                    sys.stdout.write(key)
+                sys.stdout.flush()
+        finally:
+            try:
+                termios.tcsetattr(fd, termios.TCSADRAIN, old)
+            except (termios.error, OSError):
+                pass
 
 
 class ScriptKeys(_Keys):

@@ -7,6 +7,10 @@ discarded (dropped, with its reason), interrupted (the session stopped during it
 recording failed), skipped (not run: its block ended early or the plan was trimmed; no bag). A plan item with
 an attempt done, discarded or skipped is settled. Beside them: the readiness checklists, the adverse events,
 the rests and the refusals of the calibration, each kept as it happens.
+
+The order of the blocks (`order`): `paper`, Experiment 1 (CC, which also calibrates the profile) then
+Experiment 2 (PC); or a counterbalanced one, `cc-pc` / `pc-cc`: Experiment 1 (CC) only calibrates, and
+Experiment 2 compares a CC block and a PC block in that order. A lab alternates the two across participants.
 """
 import datetime
 import json
@@ -19,14 +23,30 @@ VERSION = 1
 FINAL = ("done", "discarded", "skipped")  # the statuses that settle a plan item
 # the controller of each of the paper's experiments: Experiment 1 CC, Experiment 2 PC (the calibrated profile)
 CONTROLLERS = {"CC": "conventional controller", "PC": "fuzzy controller"}
-EXPERIMENTS = ((1, "CC"), (2, "PC"))
+ORDERS = ("paper", "cc-pc", "pc-cc")
+CALIBRATION = "calibration"  # the name of Experiment 1's block in a counterbalanced order (not compared)
 
 
-def plan(tasks, reps):
-    """Every trial of the protocol in order: Experiment 1 (CC) then Experiment 2 (PC), each task x repetition."""
-    return [{"id": "e%d-%s-%d" % (exp, task, rep), "experiment": exp, "controller": ctrl, "task": task,
-             "repetition": rep}
-            for exp, ctrl in EXPERIMENTS for task in tasks for rep in range(1, reps + 1)]
+def blocks_of(order):
+    """(experiment, controller, block name, id prefix) of each block of `order`, in the order they run."""
+    if order == "paper":
+        return [(1, "CC", "CC", "e1"), (2, "PC", "PC", "e2")]
+    if order not in ORDERS:
+        raise ValueError("order is one of %s, not %r" % (", ".join(ORDERS), order))
+    first, second = order.upper().split("-")
+    return [(1, "CC", CALIBRATION, "e1")] + [(2, c, c, "e2-" + c) for c in (first, second)]
+
+
+def block_of(item):
+    """The block an item belongs to (manifests without the key: the paper's order)."""
+    return item.get("block") or ("CC" if item["experiment"] == 1 else "PC")
+
+
+def plan(tasks, reps, order="paper"):
+    """Every trial of the protocol in order: each block of `order` (blocks_of), each task x repetition."""
+    return [{"id": "%s-%s-%d" % (prefix, task, rep), "experiment": exp, "controller": ctrl, "block": name,
+             "task": task, "repetition": rep}
+            for exp, ctrl, name, prefix in blocks_of(order) for task in tasks for rep in range(1, reps + 1)]
 
 
 class Manifest:
@@ -40,13 +60,15 @@ class Manifest:
     def _lists(data):
         for key in ("checklists", "events", "rests", "refusals"):
             data.setdefault(key, [])
+        data.setdefault("order", "paper")
         return data
 
     @classmethod
-    def create(cls, folder, participant, side, tasks, reps, options):
+    def create(cls, folder, participant, side, tasks, reps, options, order="paper"):
         data = {"version": VERSION, "participant": participant, "side": side, "tasks": tasks, "repetitions": reps,
                 "created": datetime.datetime.now().isoformat(timespec="seconds"), "options": options,
-                "plan": plan(tasks, reps), "attempts": [], "likert": {}, "calibration": None, "phase": "experiment1"}
+                "order": order, "plan": plan(tasks, reps, order), "attempts": [], "likert": {}, "calibration": None,
+                "phase": "experiment1"}
         m = cls(folder, cls._lists(data))
         m.save()
         return m
@@ -70,9 +92,21 @@ class Manifest:
         self.data["attempts"].append(dict(item, attempt=len(self.attempts_of(item["id"])) + 1, bag=None,
                                           status="skipped", notes="", reason=reason, start=None, end=None))
 
-    def skip_rest_of(self, experiment, reason):
-        """Every unsettled trial of `experiment` skipped; saved. Returns how many."""
-        left = [i for i in self.data["plan"] if i["experiment"] == experiment and not self.settled(i)]
+    def blocks(self):
+        """The plan's block names in the order they run."""
+        out = []
+        for i in self.data["plan"]:
+            if block_of(i) not in out:
+                out.append(block_of(i))
+        return out
+
+    def compared(self, attempt):
+        """Whether a kept attempt is one of the controllers' comparison (a calibration-only block's is not)."""
+        return block_of(attempt) != CALIBRATION
+
+    def skip_rest_of(self, block, reason):
+        """Every unsettled trial of the block named `block` skipped; saved. Returns how many."""
+        left = [i for i in self.data["plan"] if block_of(i) == block and not self.settled(i)]
         for i in left:
             self.skip(i, reason)
         self.save()
@@ -97,7 +131,7 @@ class Manifest:
         for task in self.data["tasks"]:
             rep = max([i["repetition"] for i in mine if i["task"] == task] or [0]) + 1
             new.append({"id": "e%d-%s-%d" % (experiment, task, rep), "experiment": experiment, "controller": ctrl,
-                        "task": task, "repetition": rep, "added": True})
+                        "block": block_of(mine[0]), "task": task, "repetition": rep, "added": True})
         at = self.data["plan"].index(mine[-1]) + 1
         self.data["plan"][at:at] = new
         self.save()
@@ -112,11 +146,14 @@ class Manifest:
     def next_item(self):
         return next((i for i in self.data["plan"] if not self.settled(i)), None)
 
-    def kept(self, experiment=None):
-        """The attempts the analysis and the report use: the kept ones, in plan order."""
+    def kept(self, experiment=None, block=None):
+        """The attempts the analysis and the report use: the kept ones, in plan order (of `experiment`, of the
+        block named `block`, when given)."""
         out = []
         for item in self.data["plan"]:
             if experiment is not None and item["experiment"] != experiment:
+                continue
+            if block is not None and block_of(item) != block:
                 continue
             out += [a for a in self.attempts_of(item["id"]) if a["status"] == "done"]
         return out

@@ -112,10 +112,19 @@ def sections(d):
         wf = wf if isinstance(wf, str) or wf is None else "%s (sha256 %s, copied to %s)" % (
             wf["path"], wf["sha256"][:12], wf["copy"])
         out += ["**Software** %s at %s; the graph: `%s`; walker file: %s." % (g["version"], g["time"], launch, wf), ""]
-    out += ["## Limitations", "",
-            "- The order is fixed: Experiment 1 (CC) always before Experiment 2 (PC), since the fuzzy profile is "
-            "calibrated from Experiment 1. Differences between the controllers therefore include any order effect "
-            "(practice, fatigue, familiarity with the walker); the rests and fatigue ratings above bear on it.",
+    order = d.get("order", "paper")
+    if order == "paper":
+        limit = ("- The order is fixed: Experiment 1 (CC) always before Experiment 2 (PC), since the fuzzy profile is "
+                 "calibrated from Experiment 1. Differences between the controllers therefore include any order "
+                 "effect (practice, fatigue, familiarity with the walker); the rests and fatigue ratings above bear "
+                 "on it. `session --order cc-pc|pc-cc` counterbalances it.")
+    else:
+        first, second = order.upper().split("-")
+        limit = ("- Order %s: Experiment 1 (CC) calibrated the profile and is not compared; Experiment 2 compared a "
+                 "%s block, then a %s block. One participant's comparison still carries that order's effect "
+                 "(practice, fatigue); across participants it cancels only when the cohort alternates cc-pc and "
+                 "pc-cc. The calibration block's practice reaches both blocks." % (order, first, second))
+    out += ["## Limitations", "", limit,
             "- Per-trial tests rest on few trials per participant; the cohort report (session --cohort) tests "
             "across participants.", ""]
     return out

@@ -168,6 +168,8 @@ def session_data(folder):
             refusal = e
     trials, safety, torque_src = {}, {}, None
     for a, raw in recordings:
+        if not m.compared(a):  # a counterbalanced order's calibration block: it calibrates, it is not compared
+            continue
         # the F/T samples and the odometry at their own stamps, the command and the rule at their arrival
         handle, odom = ([(msg.header.stamp.to_sec(), msg) for _, msg in raw[t]] for t in (topics.HANDLE, topics.ODOM))
         src = "grip" if any(math.isfinite(msg.grip_torque) for _, msg in handle) else "sensor"
@@ -214,7 +216,9 @@ def write_session_report(folder):
         lines += ["The calibration was refused, so there was no Experiment 2: %s" % d["refusal"], ""]
     breakdown = metrics.Breakdown()
     add_session(breakdown, s)
-    lines += ["## Experiment 2 (the fuzzy controller) against Experiment 1", "",
+    heading = "## Experiment 2 (the fuzzy controller) against Experiment 1" if d.get("order", "paper") == "paper" \
+        else "## Experiment 2: the fuzzy controller against the conventional one (order %s)" % d["order"]
+    lines += [heading, "",
               "Wrist torque: %s." % TORQUE_TEXT[torque_src], "",
               tables.format_table3(breakdown.t3, list(CONTROLLERS), side),
               tables.format_motion(breakdown.motion, list(CONTROLLERS)), tables.format_safety(breakdown.safety)]

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """A guided session of the paper's protocol with one participant on the running walker (walker.launch).
 
-  rosrun fuzzy_walker session --participant P07 [--side right] [--tasks S,SL,SR] [--reps 5] [--out-root DIR]
+  rosrun fuzzy_walker session --participant P07 [--side right] [--tasks S,SL,SR] [--reps 5] [--order pc-cc]
+                              [--out-root DIR]
   rosrun fuzzy_walker session --resume DIR [--tasks ..] [--reps N]   continue where it stopped (trimmed: optional)
   rosrun fuzzy_walker session --report DIR          write the session's report again from its folder alone
   rosrun fuzzy_walker session --command KEY|stop|"note TEXT"|"event TYPE SEVERITY ACTION"   from a second terminal
@@ -10,7 +11,8 @@
 For the experimenter standing next to the participant (doc/session.md: the protocol, the keys table). It checks
 the working side (the graph's profile/side; --side only checks it) and the readiness checklist, then walks
 through Experiment 1 (CC), the comfort rating, the calibration, Experiment 2 (PC) with the profile loaded, its
-rating, and the report. The walker is armed at `s` (after preflight passes) and disarmed at the end of every
+rating, and the report (--order cc-pc / pc-cc: Experiment 1 only calibrates, and Experiment 2 runs a CC and a PC
+block in that order, each rated). The walker is armed at `s` (after preflight passes) and disarmed at the end of every
 trial, at every stop key (a, space, Esc, the presenter's b or .), at q, Ctrl-C, SIGTERM, SIGHUP and when the tool
 fails. The session folder holds a participant id, never a name.
 Exit status: 0 done (or quit between trials), 1 the tool failed (walker disarmed), 2 bad usage, 3 the calibration
@@ -29,7 +31,7 @@ import traceback
 
 from fuzzy_walker import calibration, graph, report
 from fuzzy_walker.keys import Quit, ScriptKeys, TerminalKeys
-from fuzzy_walker.manifest import Manifest
+from fuzzy_walker.manifest import ORDERS, Manifest
 from fuzzy_walker.recording import ROSBAG_FLOOR_MB
 from fuzzy_walker.runfolder import RecordingFailed, new_run_folder, write_atomic
 
@@ -117,6 +119,10 @@ def main(argv=None):
                                                                "profile/side, and the tool stops if it differs")
     ap.add_argument("--tasks", help="comma-separated: S, SL, SR (default all three; with --resume: trims the plan)")
     ap.add_argument("--reps", type=int, help="repetitions per task (default 5, the paper's; with --resume: trims)")
+    ap.add_argument("--order", choices=ORDERS,
+                    help="the controllers' order: paper (default: Experiment 1 CC, which calibrates, then PC), or "
+                         "counterbalanced, cc-pc / pc-cc (CC calibrates, then a CC and a PC block in that order; "
+                         "alternate them across participants)")
     ap.add_argument("--rest-every", type=int, default=DEFAULT_REST_EVERY,
                     help="offer a rest after this many trials of a block (default %d; 0: only between the blocks)"
                          % DEFAULT_REST_EVERY)
@@ -185,6 +191,8 @@ def main(argv=None):
             print("session: %s is %s; nothing to resume (--report writes its report again)" % (
                 folder, manifest.data["phase"]))
             return EXIT_OK if manifest.data["phase"] == "done" else EXIT_REFUSED
+        if a.order and a.order != manifest.data["order"]:
+            ap.error("--order: the session's order is %s, fixed when it was created" % manifest.data["order"])
         no_terminal()
         if no_master():
             return EXIT_GRAPH
@@ -228,7 +236,7 @@ def main(argv=None):
                    "min_free_mb": a.min_free_mb, "preflight": a.preflight, "rest_every": a.rest_every,
                    "id_pattern": pattern}
         folder = new_run_folder(os.path.abspath(a.out_root), a.participant, subfolders=("bags",))
-        manifest = Manifest.create(folder, a.participant, side, tasks, reps, options)
+        manifest = Manifest.create(folder, a.participant, side, tasks, reps, options, a.order or "paper")
         print("session: working arm %s (the running graph's profile/side)" % side)
     manifest.data.setdefault("graphs", []).append(dict(launch_record(folder), time=now_iso()))
     manifest.save()

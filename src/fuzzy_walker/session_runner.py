@@ -10,7 +10,7 @@ import time
 from fuzzy_walker import analysis, calibration, report, tables, topics, walker_client
 from fuzzy_walker.controllers import CONVENTIONAL, fuzzy_params
 from fuzzy_walker.keys import Quit
-from fuzzy_walker.manifest import CONTROLLERS
+from fuzzy_walker.manifest import CONTROLLERS, block_of
 from fuzzy_walker.recording import Recorder
 from fuzzy_walker.session_events import SessionEvents, now_iso
 from fuzzy_walker.runfolder import RecordingFailed, free_mb, write_atomic
@@ -126,9 +126,9 @@ class Session(SessionEvents):
             raise NotReady("not ready (%s); nothing was armed" % "; ".join(missing))
 
     # -------------------------------------------------------------- marks, events, notes
-    def set_controller(self, experiment):
-        """Experiment 1: the paper's conventional controller; 2: the fuzzy law with the session's profile."""
-        if experiment == 1:
+    def set_controller(self, controller):
+        """CC: the paper's conventional controller; PC: the fuzzy law with the session's profile."""
+        if controller == "CC":
             params, law = CONVENTIONAL, "admittance"
         else:
             params, law = fuzzy_params(self.m.data["calibration"]["profile"]), "fuzzy"
@@ -136,6 +136,17 @@ class Session(SessionEvents):
         self.say("session: controller in force: %s" % law)
 
     # -------------------------------------------------------------- trials
+    def after_blocks(self, upcoming):
+        """What follows every block before the block named `upcoming` (None: the end of the session), once each,
+        also after a resume: its comfort rating (a compared block with a kept trial), then the rest between the
+        blocks (unless the session ends there)."""
+        names = self.m.blocks()
+        for name in names[:names.index(upcoming)] if upcoming else names:
+            if name in CONTROLLERS and self.m.kept(block=name):
+                self.likert(name)
+            if upcoming and name not in self.m.data.setdefault("block_rests", []):
+                self.offer_rest("between the blocks", block=name)
+
     def run(self):
         self.check_graph()
         self.disarm()  # the sitting starts disarmed, whatever the graph was left in
@@ -143,12 +154,8 @@ class Session(SessionEvents):
         current = None
         while True:
             item = self.m.next_item()
-            exp = item["experiment"] if item else 3
-            if exp >= 2:  # each block's rating and rest once it is over (also after a resume)
-                self.likert("CC")
-                if "CC" not in self.m.data.setdefault("block_rests", []):
-                    self.offer_rest("between the blocks", block="CC")
-            if exp == 2 and self.m.data["calibration"] is None:
+            self.after_blocks(block_of(item) if item else None)
+            if item is not None and item["experiment"] == 2 and self.m.data["calibration"] is None:
                 got = self.calibrate()
                 if got is False:
                     return EXIT_REFUSED
@@ -156,13 +163,11 @@ class Session(SessionEvents):
                     continue
             if item is None:
                 break
-            if exp != current:
-                self.set_controller(exp)
-                current = exp
+            if block_of(item) != current:
+                self.set_controller(item["controller"])
+                current = block_of(item)
                 self.since_rest = 0
             self.trial(item)
-        if self.m.kept(2):
-            self.likert("PC")
         self.m.data["phase"] = "done"
         self.m.save()
         text = report.write_session_report(self.folder)
@@ -172,13 +177,16 @@ class Session(SessionEvents):
 
     def trial(self, item):
         attempts = self.m.attempts_of(item["id"])
-        block = [i["id"] for i in self.m.data["plan"] if i["experiment"] == item["experiment"]]
+        name = block_of(item)
+        block = [i["id"] for i in self.m.data["plan"] if block_of(i) == name]
         every = self.m.data["options"].get("rest_every", 0)
         if every and self.since_rest >= every:
             self.offer_rest("after %d trials" % self.since_rest)
-        self.say("\nNext: %s (%s), repetition %d of %d, %s\n  [Experiment %d, trial %d of %d%s]" % (
+        where = "Experiment %d" % item["experiment"] if self.m.data["order"] == "paper" else \
+            "Experiment %d, %s block" % (item["experiment"], name)
+        self.say("\nNext: %s (%s), repetition %d of %d, %s\n  [%s, trial %d of %d%s]" % (
             item["task"], TASK_NAMES[item["task"]], item["repetition"], self.m.data["repetitions"],
-            CONTROLLERS[item["controller"]], item["experiment"], block.index(item["id"]) + 1, len(block),
+            CONTROLLERS[item["controller"]], where, block.index(item["id"]) + 1, len(block),
             ", attempt %d" % (len(attempts) + 1) if attempts else ""))
         while True:
             key = self.keys.choose("[s] start the trial  [x] end this block  [v] adverse event  [q] quit", "sxvq")
@@ -189,9 +197,9 @@ class Session(SessionEvents):
                 self.adverse_key()
                 continue
             if key == "x":
-                why = self.keys.text("why end Experiment %d here?" % item["experiment"]) or "ended early"
-                n = self.m.skip_rest_of(item["experiment"], "block ended early: " + why)
-                self.say("session: Experiment %d ended early; %d trial(s) skipped (%s)" % (item["experiment"], n, why))
+                why = self.keys.text("why end %s here?" % where) or "ended early"
+                n = self.m.skip_rest_of(name, "block ended early: " + why)
+                self.say("session: %s ended early; %d trial(s) skipped (%s)" % (where, n, why))
                 return
             need = self.m.data["options"]["min_free_mb"]
             if free_mb(self.folder) < need:
@@ -220,7 +228,7 @@ class Session(SessionEvents):
                                  publisher=self.events)
         a = dict(item, attempt=number, bag=os.path.join("bags", name), status="recording", notes="", reason="",
                  start=self.rospy.Time.now().to_sec(), end=None,
-                 profile=(self.m.data["calibration"] or {}).get("file") if item["experiment"] == 2 else None)
+                 profile=(self.m.data["calibration"] or {}).get("file") if item["controller"] == "PC" else None)
         self.stop_stamp = None
         self.attempt = a
         self.m.data["attempts"].append(a)

@@ -37,6 +37,14 @@ def test_the_plan_is_experiment_1_then_2_each_task_by_repetition():
     assert [i["id"] for i in p] == ["e1-S-1", "e1-S-2", "e1-SL-1", "e1-SL-2", "e2-S-1", "e2-S-2", "e2-SL-1", "e2-SL-2"]
     assert {i["controller"] for i in p if i["experiment"] == 1} == {"CC"}
     assert {i["controller"] for i in p if i["experiment"] == 2} == {"PC"}
+    # counterbalanced: Experiment 1 (CC) only calibrates; Experiment 2 compares the two blocks in the given order
+    p = manifest.plan(["S"], 2, "pc-cc")
+    assert [(i["id"], i["controller"], i["block"]) for i in p] == [
+        ("e1-S-1", "CC", "calibration"), ("e1-S-2", "CC", "calibration"), ("e2-PC-S-1", "PC", "PC"),
+        ("e2-PC-S-2", "PC", "PC"), ("e2-CC-S-1", "CC", "CC"), ("e2-CC-S-2", "CC", "CC")]
+    assert [i["block"] for i in manifest.plan(["S"], 1, "cc-pc")] == ["calibration", "CC", "PC"]
+    with pytest.raises(ValueError):
+        manifest.plan(["S"], 1, "random")
 
 
 def test_redo_abort_and_interruption_bring_a_trial_back_discard_and_keep_settle_it(tmp_path):
@@ -549,6 +557,39 @@ def test_stop_event_kill_block_end_rest_refusal_more_trials_and_trim(walker, tmp
     DONE["P09"] = d
 
 
+def test_a_counterbalanced_session_calibrates_then_runs_pc_before_cc(walker, tmp_path):
+    """--order pc-cc: Experiment 1 (CC) calibrates; Experiment 2 runs the PC block, its rating and a rest, then
+    the CC block with the conventional law back in force; the report compares those two blocks only."""
+    root = tmp_path / "sessions"
+    keys = CHECK + ONE_TRIAL * 3 + ["c", "y"] + ONE_TRIAL * 3 + ["4", "c"] + ONE_TRIAL * 3 + ["3"]
+    rc, out = finish(start_session(walker, root, script(tmp_path / "keys.txt", keys), "--tasks", "S,SL,SR", "--reps",
+                                   "1", "--order", "pc-cc", participant="P10"))
+    assert rc == 0, out[-5000:]
+    d = folder_of(root)
+    m = json.load(open(os.path.join(d, "manifest.json")))
+    assert m["order"] == "pc-cc" and m["likert"] == {"PC": 4, "CC": 3}
+    assert [(a["id"], a["status"]) for a in m["attempts"]] == [(i["id"], "done") for i in m["plan"]]
+    assert [a["id"] for a in m["attempts"]][3:5] == ["e2-PC-S-1", "e2-PC-SL-1"]
+    assert m["rests"] == [] and m["block_rests"] == ["calibration", "PC"]  # both rests offered, declined
+    for a in m["attempts"]:
+        _, events, ctrl = bag_topics(os.path.join(d, a["bag"]))
+        assert ctrl == ({"fuzzy"} if a["controller"] == "PC" else {"admittance"}), (a["bag"], ctrl)
+        assert events[0]["controller"] == a["controller"]
+        assert (a["profile"] is not None) == (a["controller"] == "PC")
+    assert "[Experiment 2, PC block, trial 1 of 3]" in out and "[Experiment 2, CC block, trial 3 of 3]" in out
+    text = open(os.path.join(d, "report.md")).read()
+    for needle in ("Experiment 2: the fuzzy controller against the conventional one (order pc-cc)",
+                   "Order pc-cc: Experiment 1 (CC) calibrated the profile and is not compared",
+                   "| e2-CC-SR-1 | 1 | CC | done |", "| conventional controller | 3 |"):
+        assert needle in text, needle
+    # the comparison is Experiment 2's CC block: Table III counts one CC trial per task, not the calibration's too
+    from fuzzy_walker import report
+    s = report.session_data(d)
+    assert {c: sorted(t) for c, t in s["trials"].items()} == {c: [(t, 1) for t in ("S", "SL", "SR")]
+                                                               for c in ("CC", "PC")}
+    assert len(s["exp1_series"]) == 3  # the calibration still read the three Experiment-1 trials
+
+
 def test_the_cohort_report_over_three_sessions_and_the_csv_export(tmp_path):
     """The three sessions this module ran (the whole protocol, the resumed one, the one through the bends)."""
     if len(DONE) < 3:
@@ -611,6 +652,31 @@ def test_presenter_codes_as_a_terminal_delivers_them(monkeypatch):
     os.close(master)
 
 
+def test_esc_stops_at_a_text_prompt_too_and_the_typing_goes_on(monkeypatch, capsys):
+    """A text prompt through a pty: letters and space are text there, Esc (and the presenter's Esc) stops the
+    walker and the line goes on; Backspace erases; other escape sequences (Page Down) are dropped; UTF-8 kept."""
+    import pty
+    import sys
+    from fuzzy_walker import keys
+    master, slave = pty.openpty()
+    monkeypatch.setattr(sys, "stdin", os.fdopen(slave, "r"))
+    stops = []
+    tk = keys.TerminalKeys.__new__(keys.TerminalKeys)  # the reader alone, without the status bar's thread
+    tk.on_stop = stops.append
+
+    def type_in():  # a key pressed alone arrives alone: Esc, then a pause longer than an escape sequence's
+        for part in ("a bx\x7f", "\x1b", "\x1b[6~c äb.\r"):
+            time.sleep(0.3)  # the first after text() has set the terminal as it reads it
+            os.write(master, part.encode())
+    import threading
+    typist = threading.Thread(target=type_in)
+    typist.start()
+    assert tk.text("notes:") == "a bc äb." and stops == ["key"]
+    typist.join()
+    assert capsys.readouterr().out.startswith("notes: a bx\b \bc äb.")
+    os.close(master)
+
+
 def test_a_stop_key_stops_before_it_returns_and_pushed_keys_too(tmp_path):
     from fuzzy_walker import keys
     calls = []
@@ -658,7 +724,7 @@ def test_the_site_id_pattern_refuses_a_name(tmp_path):
 def test_block_end_trim_and_more_trials_in_the_manifest(tmp_path):
     from fuzzy_walker.manifest import Manifest
     m = Manifest.create(str(tmp_path), "P01", "right", ["S", "SL"], 2, {"min_free_mb": 1})
-    assert m.skip_rest_of(1, "tired") == 4 and m.next_item()["id"] == "e2-S-1"
+    assert m.skip_rest_of("CC", "tired") == 4 and m.next_item()["id"] == "e2-S-1"
     new = m.add_repetition(1)
     assert [i["id"] for i in new] == ["e1-S-3", "e1-SL-3"] and m.next_item()["id"] == "e1-S-3"
     assert [i["id"] for i in m.data["plan"]][4:6] == ["e1-S-3", "e1-SL-3"]  # after Experiment 1's others
@@ -666,6 +732,35 @@ def test_block_end_trim_and_more_trials_in_the_manifest(tmp_path):
     assert [i["id"] for i in m.data["plan"] if not m.settled(i)] == ["e1-S-3", "e2-S-1"]
     again = Manifest.load(str(tmp_path))
     assert [a["status"] for a in again.data["attempts"]] == ["skipped"] * 8 and again.data["events"] == []
+    # a counterbalanced order: a block is one controller's part of Experiment 2; the calibration is not compared
+    (tmp_path / "c").mkdir()
+    c = Manifest.create(str(tmp_path / "c"), "P02", "right", ["S"], 1, {"min_free_mb": 1}, "cc-pc")
+    assert c.blocks() == ["calibration", "CC", "PC"]
+    assert c.skip_rest_of("CC", "tired") == 1 and [i["id"] for i in c.data["plan"] if not c.settled(i)] == \
+        ["e1-S-1", "e2-PC-S-1"]
+    assert [i["id"] for i in c.add_repetition(1)] == ["e1-S-2"] and c.data["plan"][1]["block"] == "calibration"
+    assert not c.compared(c.data["plan"][0]) and c.compared(c.data["plan"][2])
+    legacy = {"id": "e2-S-1", "experiment": 2, "controller": "PC"}  # a manifest from before the orders
+    assert manifest_block(legacy) == "PC" and m.compared(legacy) and Manifest.load(str(tmp_path)).data["order"] == \
+        "paper"
+
+
+def manifest_block(item):
+    from fuzzy_walker.manifest import block_of
+    return block_of(item)
+
+
+def test_the_cohort_report_names_the_orders():
+    from fuzzy_walker import cohort
+    from types import SimpleNamespace
+
+    def session(order):
+        return {"manifest": SimpleNamespace(data={} if order is None else {"order": order})}
+    assert "fixed in every session" in cohort.order_text([session(None), session("paper")])
+    assert cohort.order_text([session("cc-pc"), session("pc-cc")]) == \
+        "Orders: cc-pc 1, pc-cc 1. Counterbalanced: as many CC-first as PC-first participants."
+    assert "Not counterbalanced" in cohort.order_text([session("cc-pc"), session("pc-cc"), session("pc-cc")])
+    assert "Not counterbalanced" in cohort.order_text([session("paper"), session("pc-cc")])
 
 
 def test_per_trial_and_cross_participant_tests_are_scipys():
@@ -800,3 +895,14 @@ def test_signals_and_a_failing_tool_disarm_first(tmp_path, monkeypatch, how, cod
             signal.signal(s, h)
     assert rc == code
     assert calls == ["run", ("abandon", "failed" if how == "bug" else "interrupted")]
+
+
+def test_resume_refuses_another_order(tmp_path, capsys):
+    """The order is fixed when a session is created: --resume with another one is refused before anything runs."""
+    from fuzzy_walker import session
+    from fuzzy_walker.manifest import Manifest
+    Manifest.create(str(tmp_path), "P03", "right", ["S"], 1, {"min_free_mb": 1}, "pc-cc")
+    with pytest.raises(SystemExit) as e:
+        session.main(["--resume", str(tmp_path), "--order", "cc-pc", "--script", "k"])
+    assert e.value.code == 2 and "fixed when it was created" in capsys.readouterr().err
+    assert Manifest.load(str(tmp_path)).data["attempts"] == []
