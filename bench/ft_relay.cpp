@@ -54,6 +54,7 @@ namespace {
 
 struct Options {
   std::string address{"127.0.0.1"}, calibration_url, wire{"ranger"}, out;
+  double calibration_wait = 120.0;  // [s, monotonic] for the sensor's calibration page to answer at start
   int port{rdt::kPort};
   double ft_rate{7812.0};      // [Hz] the sensor's sample rate, for the sample clock (FtDriver ~ft_rate)
   double window_rate{100.0};   // [Hz] hand-offs per second (walker.launch ft_handle_rate)
@@ -225,6 +226,7 @@ bool parse(int argc, char** argv, Options* o) {
     if (a == "--address") o->address = v;
     else if (a == "--port") o->port = std::atoi(v);
     else if (a == "--calibration-url") o->calibration_url = v;
+    else if (a == "--calibration-wait") o->calibration_wait = std::atof(v);
     else if (a == "--wire") o->wire = v;
     else if (a == "--out") o->out = v;
     else if (a == "--ft-rate") o->ft_rate = std::atof(v);
@@ -233,7 +235,8 @@ bool parse(int argc, char** argv, Options* o) {
     else if (a == "--command-every") o->command_every = std::atoi(v);
     else return false;
   }
-  return !o->out.empty() && !o->calibration_url.empty() && o->port > 0 && o->ft_rate > 0 && o->window_rate > 0 &&
+  return !o->out.empty() && !o->calibration_url.empty() && o->calibration_wait > 0 && o->port > 0 &&
+         o->ft_rate > 0 && o->window_rate > 0 &&
          o->command_every >= 1 && o->coalesce_margin >= 0.0005 && o->coalesce_margin <= 0.01;
 }
 
@@ -243,7 +246,8 @@ int main(int argc, char** argv) {
   Options o;
   if (!parse(argc, argv, &o)) {
     std::fprintf(stderr,
-                 "usage: ft_relay --calibration-url URL --out FILE [--address A] [--port P] [--wire NAME] "
+                 "usage: ft_relay --calibration-url URL --out FILE [--calibration-wait S (default 120)] "
+                 "[--address A] [--port P] [--wire NAME] "
                  "[--ft-rate HZ] [--window-rate HZ] [--coalesce-margin S (0.0005-0.01)] [--no-coalesce] "
                  "[--command-every N]\n");
     return 2;
@@ -258,9 +262,14 @@ int main(int argc, char** argv) {
 
   fw::io::NetFtCalibration cal;
   std::string error;
-  for (int tries = 0; !fw::io::fetchNetFtCalibration(o.calibration_url, 1.0, &cal, &error); ++tries) {
-    if (tries >= 30) {
-      std::fprintf(stderr, "ft_relay: calibration unavailable: %s\n", error.c_str());
+  // The simulated sensor comes up with the bench's roslaunch, which on a busy host takes many seconds: a refused
+  // connection fails at once, so the wait is a time, not a count of tries.
+  const auto give_up = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(o.calibration_wait));
+  while (!fw::io::fetchNetFtCalibration(o.calibration_url, 1.0, &cal, &error)) {
+    if (std::chrono::steady_clock::now() >= give_up) {
+      std::fprintf(stderr, "ft_relay: calibration unavailable after %.0f s: %s\n", o.calibration_wait, error.c_str());
       return 2;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
