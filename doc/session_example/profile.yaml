@@ -7,16 +7,16 @@
 # Angles in deg, torques in N m. Load with walker.launch profile:=THIS.
 side: right
 torque_source: grip
-angle_low_center: 19.9797
-angle_low_width: 2.9933
-angle_middle_center: 27.0284
-angle_middle_width: 2.9933
-angle_high_center: 37.7139
-angle_high_width: 3.2651
-torque_negative_center: -2.3700
-torque_negative_width: 0.9070
+angle_low_center: 19.8743
+angle_low_width: 3.0362
+angle_middle_center: 27.0241
+angle_middle_width: 3.0362
+angle_high_center: 37.6783
+angle_high_width: 3.2226
+torque_negative_center: -2.3494
+torque_negative_width: 0.8955
 torque_neutral_center: 0.0000
-torque_neutral_width: 0.5975
-torque_positive_center: 1.8609
-torque_positive_width: 0.9830
+torque_neutral_width: 0.5867
+torque_positive_center: 1.8612
+torque_positive_width: 0.9941
 rule_middle_positive: 3  # differs from the paper's table (see calibration.GRIP_RULES)
