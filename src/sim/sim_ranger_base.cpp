@@ -40,10 +40,12 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("max_decel", max_decel_, 4.0);
     pnh.param("max_steer_rate", max_steer_rate_, 2.0);
     pnh.param("pose_rate", pose_rate_, 50.0);  // [Hz] sim/base_pose, the true pose (at most the 200 Hz physics)
+    pnh.param("listen_first", listen_first_, 0.3);  // [s, watchdog clock] silent at start, hearing base/interface
     if (!(max_accel_ > 0.0) || !(max_decel_ > 0.0) || !(max_steer_rate_ > 0.0) || !(pose_rate_ > 0.0) ||
+        !(listen_first_ >= 0.0 && listen_first_ <= 5.0) ||
         (transport != "inproc" && transport != "unix")) {
-      NODELET_FATAL("sim_ranger_base: max_accel, max_decel, max_steer_rate and pose_rate must be > 0, interface "
-                    "inproc|unix; not starting");
+      NODELET_FATAL("sim_ranger_base: max_accel, max_decel, max_steer_rate and pose_rate must be > 0, listen_first "
+                    "0-5 s, interface inproc|unix; not starting");
       return;
     }
     if (transport == "unix") bus_.reset(new io::UnixWireBus(unix_wire, io::UnixWireBus::End::Base));
@@ -62,8 +64,9 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     me->data = getName();
     synthetic_pub_.publish(std_msgs::String::ConstPtr(me));
     interface_sub_ = nh.subscribe<std_msgs::String>("base/interface", 1, [this](const std_msgs::String::ConstPtr& m) {
-      if (m->data.rfind("socketcan", 0) != 0) return;
       std::lock_guard<std::mutex> lock(mutex_);
+      interface_heard_ = true;
+      if (m->data.rfind("socketcan", 0) != 0) return;
       if (!refused_) NODELET_FATAL("sim_ranger_base: a real base (%s) is on this ROS master: the simulated base stops "
                                    "answering", m->data.c_str());
       refused_ = true;
@@ -95,10 +98,24 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     }
   }
 
+  // Nothing is answered or published until the base/interface of a base on this master could have been heard:
+  // listen_first after the first step, and while a connected publisher's latched message has not arrived yet.
+  // Otherwise a simulated base beside a real one answered for the ~100 ms the subscription took to connect.
+  // Once over, it stays over (a real base that appears later is refused by the subscription's callback), so the
+  // 200 Hz step asks the subscriber nothing after the start.
+  bool listening(double now) {
+    if (listened_) return false;
+    if (listen_until_ < 0.0) listen_until_ = now + listen_first_;
+    if (!interface_heard_ && (now < listen_until_ || interface_sub_.getNumPublishers() > 0)) return true;
+    listened_ = true;
+    return false;
+  }
+
   void tick() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (refused_) return;
     const double now = watchdogNow();
+    if (listening(now)) return;
     // integrate over the time that really passed: a simulated clock may deliver two steps in one tick, or (its
     // clock advancing 10 ms at a time) two ticks at one instant, the second of which must not move the base
     double dt = now - last_tick_;
@@ -161,6 +178,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     if (refused_) return;
     const double now = watchdogNow();
+    if (listening(now)) return;
     const core::MotionState ms = motion();
     const uint8_t vehicle = fault_ == "estop" ? core::ranger::VEHICLE_ESTOP : core::ranger::VEHICLE_NORMAL;
     send({core::ranger::kSystemState, vehicle, control_mode_, 0x00, 0xF0, 0x00, 0x00, 0x00, count_++});
@@ -196,6 +214,9 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   ros::Publisher pose_pub_, rx_pub_, synthetic_pub_;
   ros::Subscriber fault_sub_, interface_sub_;
   bool refused_{false};  // a real base is on this master
+  bool interface_heard_{false};  // a base/interface message arrived
+  bool listened_{false};  // the listening at start is over
+  double listen_first_{0.3}, listen_until_{-1.0};  // [s] watchdog clock; see listening()
   WatchdogTimer timer_;
   ros::SteadyTimer feedback_timer_;
   double last_tick_{-1.0};  // [s] watchdog clock of the previous physics step
