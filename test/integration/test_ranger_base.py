@@ -3,7 +3,7 @@
 another process (ranger_base_unix.test), against the simulated base: it drives, stops on its own command
 timeout, reports health, re-enables CAN mode after the base falls to standby, and never forwards NaN; the
 driver's wheel angle in 0x111 is the Double-Ackermann one for the commanded radius, and the simulated base's path
-has the radius that angle gives."""
+has the radius that angle gives; a simulated base with an absurd ~listen_first starts nothing."""
 import math
 import sys
 import threading
@@ -14,6 +14,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Pose2D, TwistStamped
 from nav_msgs.msg import Odometry
+from nodelet.srv import NodeletList
 from fuzzy_walker.msg import CanFrame
 from std_msgs.msg import Bool, String
 
@@ -53,6 +54,27 @@ class RangerBase(unittest.TestCase):
         link = rospy.get_param("~link", "inproc:ranger")
         interface = Collector("base/interface", String)
         self.assertIsNotNone(interface.wait_for(lambda m: m.data == link, 10.0), "base/interface is not %s" % link)
+
+    def test_an_absurd_listen_first_is_refused(self):
+        """A simulated base with ~listen_first beyond 5 s logs FATAL and starts nothing (no announcement, no pose),
+        and the manager goes on running the other bases."""
+        # the manager's list names a nodelet once its onInit has returned, refused or not
+        rospy.wait_for_service("/base_manager/list", 20.0)
+        listing = rospy.ServiceProxy("/base_manager/list", NodeletList)
+        deadline = rospy.get_time() + 20.0
+        while "/absurd/sim_base" not in listing().nodelets and rospy.get_time() < deadline:
+            rospy.sleep(0.2)
+        self.assertIn("/absurd/sim_base", listing().nodelets, "the absurd simulated base was never loaded")
+        while "/sim/base_pose" not in self.topics() and rospy.get_time() < deadline:
+            rospy.sleep(0.2)
+        topics = self.topics()
+        self.assertIn("/sim/base_pose", topics)
+        self.assertNotIn("/absurd/sim/base_pose", topics)
+        self.assertNotIn("/absurd/sim/synthetic_source", topics)
+
+    @staticmethod
+    def topics():
+        return [t for t, _ in rospy.get_published_topics()]
 
     def test_drive_timeout_health_reenable(self):
         self.assertIsNotNone(self.healthy.wait_for(lambda m: m.data, 15.0), "base never became healthy")
