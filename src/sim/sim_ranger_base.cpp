@@ -40,7 +40,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
     pnh.param("max_decel", max_decel_, 4.0);
     pnh.param("max_steer_rate", max_steer_rate_, 2.0);
     pnh.param("pose_rate", pose_rate_, 50.0);  // [Hz] sim/base_pose, the true pose (at most the 200 Hz physics)
-    pnh.param("listen_first", listen_first_, 0.3);  // [s, watchdog clock] silent at start, hearing base/interface
+    pnh.param("listen_first", listen_first_, 1.0);  // [s, watchdog clock] silent at start, hearing base/interface
     if (!(max_accel_ > 0.0) || !(max_decel_ > 0.0) || !(max_steer_rate_ > 0.0) || !(pose_rate_ > 0.0) ||
         !(listen_first_ >= 0.0 && listen_first_ <= 5.0) ||
         (transport != "inproc" && transport != "unix")) {
@@ -216,7 +216,7 @@ class SimRangerBaseNodelet : public nodelet::Nodelet {
   bool refused_{false};  // a real base is on this master
   bool interface_heard_{false};  // a base/interface message arrived
   bool listened_{false};  // the listening at start is over
-  double listen_first_{0.3}, listen_until_{-1.0};  // [s] watchdog clock; see listening()
+  double listen_first_{1.0}, listen_until_{-1.0};  // [s] watchdog clock; see listening()
   WatchdogTimer timer_;
   ros::SteadyTimer feedback_timer_;
   double last_tick_{-1.0};  // [s] watchdog clock of the previous physics step

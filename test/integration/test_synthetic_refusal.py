@@ -14,6 +14,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from fuzzy_walker.msg import Skeleton
 from geometry_msgs.msg import Pose2D, WrenchStamped
+from nodelet.srv import NodeletLoad
 from std_msgs.msg import Bool, String
 
 from walker_test_util import Collector
@@ -41,10 +42,17 @@ class SyntheticRefusal(unittest.TestCase):
         self.assertEqual(wrench.since(0), [], "a synthetic wrench was published beside a real base")
         self.assertEqual(skeleton.since(0), [], "a synthetic skeleton was published beside a real base")
         self.assertEqual(healthy.since(0), [], "a synthetic ft/healthy was published beside a real base")
+        # a simulated base started on this master: silent for its ~listen_first (1 s) and then for good, once it
+        # has heard base/interface; the load service returns once its onInit has
+        rospy.wait_for_service("/sim_manager/load_nodelet", 20.0)
+        load = rospy.ServiceProxy("/sim_manager/load_nodelet", NodeletLoad)
+        self.assertTrue(load(name="/sim_base", type="fuzzy_walker/SimRangerBase", remap_source_args=[],
+                             remap_target_args=[], my_argv=[], bond_id="").success, "the simulated base did not load")
         deadline = time.monotonic() + 5.0  # each source's latched announcement, in any order
         while not any(m.data == "/sim_base" for m in sources.since(0)) and time.monotonic() < deadline:
             time.sleep(0.1)
         self.assertTrue(any(m.data == "/sim_base" for m in sources.since(0)), "the simulated base did not announce itself")
+        time.sleep(3.0)  # past its listen_first: still nothing, so it refused
         self.assertEqual(poses.since(0), [], "a simulated base ran beside a real base")
 
         # the base's side: a source that announces itself (and does not stop) makes it refuse, with the reason
